@@ -1,0 +1,13 @@
+//! Integration tests of lumbar-anatomy: the reference subject against the thesis's chapter 5,
+//! file round trips, corruption, and the corpus of bad subject files.
+#![allow(clippy::unwrap_used)]
+
+mod corruption;
+mod invalid;
+mod reference;
+mod round_trip;
+
+pub(crate) const REFERENCE: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../fixtures/subjects/reference.toml"
+));

@@ -1,0 +1,358 @@
+#!/usr/bin/env python3
+"""Builds fixtures/subjects/reference.toml from the public data in ../shared/data/anatomy.
+
+Run from the repository root:  python3 tools/build_reference_subject.py [--check]
+
+Reads the data where it lies (it is third-party data and is not copied into the repository);
+writes numbers derived from it, each with its source. The frame and units are converted once,
+here: the data is millimetres, +x anterior, +y superior, origin at the L5/S1 joint centre; the
+fixture is inches on the thesis's axes (+x posterior, +y superior), origin at L5/S1, with the
+hip joint centre given in [frame] (the subject loader moves the origin there).
+docs/reference-subject.md explains every choice; the estimates are marked ESTIMATE.
+With --check it only verifies that the committed fixture equals what it would write.
+"""
+import csv
+import math
+import pathlib
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DATA = ROOT.parent / "shared" / "data" / "anatomy"
+OUT = ROOT / "fixtures" / "subjects" / "reference.toml"
+MM_PER_IN = 25.4
+LB_PER_KG = 9.80665 / 4.4482216152605  # weight in lbf of one kilogram
+LEVELS = ["L1/L2", "L2/L3", "L3/L4", "L4/L5", "L5/S1"]
+DATA_LEVEL = {"L1/L2": "L1_L2", "L2/L3": "L2_L3", "L3/L4": "L3_L4", "L4/L5": "L4_L5", "L5/S1": "L5_S1"}
+
+
+def rows(name):
+    with open(DATA / name, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def inch(mm):
+    return mm / MM_PER_IN
+
+
+def xy(x_ant_mm, y_sup_mm):
+    """Data frame (mm, +x anterior) to the fixture's (in, +x posterior), origin unchanged."""
+    return (round(-x_ant_mm / MM_PER_IN, 4), round(y_sup_mm / MM_PER_IN, 4))
+
+
+def q(s):
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def num(v):
+    r = repr(float(v))
+    return r
+
+
+landmarks = {r["landmark"]: r for r in rows("thesis_landmarks_sagittal.csv")}
+joints = {r["joint"]: r for r in rows("lumbar_joints.csv") if r["source"] == "A"}
+discs = {r["level"]: r for r in rows("disc_geometry_estimates.csv")}
+ranges = rows("plausible_ranges.csv")
+
+
+def rng(quantity, level=""):
+    for r in ranges:
+        if r["quantity"] == quantity and r["level"] == level:
+            return r
+    raise KeyError((quantity, level))
+
+
+# ---------------------------------------------------------------- bodies of the landmarks
+BODY = {}
+for name in ["MedSp_thoracic", "ILsup_1_rib", "ILsup_2_rib", "ILsup_3_rib", "SSsup_ribs", "QL_rib12",
+             "EOpost_rib_a", "EOpost_rib_b", "LD_rib10_thoracic", "RA_xiphoid", "psoas_origin_T12",
+             "T11_SP_tip_est", "T12_SP_tip_est"]:
+    BODY[name] = "thorax"
+for k in range(1, 6):
+    for stem in ["SP_MF", "SP_tip_est", "TP_deepES", "SP_LTpT"]:
+        BODY[f"L{k}_{stem}"] = f"L{k}"
+    if k <= 4:
+        BODY[f"psoas_origin_L{k}"] = f"L{k}"
+BODY["L2_mammillary_est"] = "L2"
+for k in (3, 4, 5):
+    BODY[f"L{k}_mammillary"] = f"L{k}"
+for name in ["psoas_pelvic_brim", "RA_pubis", "deepES_iliac_crest", "PSIS_fascia", "ILsup_1_pelvis",
+             "ILsup_2_pelvis", "ILsup_3_pelvis", "SSsup_sacrum", "QL_iliac", "EOpost_crest_a",
+             "EOpost_crest_b", "midline_sacrum"] + [f"MF_sacral_P{i}" for i in range(1, 6)]:
+    BODY[name] = "pelvis"
+
+used_points = {}
+
+
+def point(name):
+    used_points[name] = True
+    return name
+
+
+# ---------------------------------------------------------------- strands
+# (muscle, group, muscle source, [(strand name, from, to, area_in2, levels, rotation_deg, source)])
+ALL = LEVELS
+def levels_from(k):        # a strand from L_k (or the thorax, k = 0 or 1) down to the pelvis
+    return LEVELS[max(k, 1) - 1:]
+def levels_above(k):       # a strand from the thorax down to L_k
+    return LEVELS[:k - 1]
+
+STRAND_CSV = "shared/data/anatomy/thesis_strands_sagittal.csv"
+LANDMARK_CSV = "shared/data/anatomy/thesis_landmarks_sagittal.csv"
+
+muscles = []
+
+muscles.append(("psoas", "psoas", "thesis ch. 5 (Psoas, Fig. 5.5): five strands from T12 and L1-L4 to the pelvis, L5 skipped; 2.46 in^2, 1/5 per strand; levels eqs. B.9-B.12", [
+    (f"{lab}", point(f"psoas_origin_{lab}"), point("psoas_pelvic_brim"), 2.46 / 5,
+     levels_from(0 if lab == "T12" else int(lab[1])), 0.0,
+     f"thesis ch. 5: 2.46 in^2 / 5; ends from {STRAND_CSV} row PS({lab})")
+    for lab in ["T12", "L1", "L2", "L3", "L4"]]))
+
+muscles.append(("rectus_abdominis", "rectus_abdominis", "thesis ch. 5 (Fig. 5.6): one strand, pubic arch to xiphoid, 0.9 in^2; eqs. B.13-B.14", [
+    ("RA", point("RA_xiphoid"), point("RA_pubis"), 0.9, ALL, 0.0, f"thesis ch. 5: 0.9 in^2; ends from {STRAND_CSV} row RA")]))
+
+muscles.append(("medialis_spinalis", "erector_spinae", "thesis ch. 5 (Fig. 5.7): thoracic point to the spinous processes of L2-L5 (L1 ignored); 1.8 in^2 at L2, 1/4 per strand; eqs. B.15-B.18", [
+    (f"L{k}", point("MedSp_thoracic"), point(f"L{k}_SP_LTpT"), 1.8 / 4, levels_above(k), 0.0,
+     f"thesis ch. 5: 1.8 in^2 / 4; ends from {STRAND_CSV} row MS{k-1}(L{k})")
+    for k in range(2, 6)]))
+
+muscles.append(("external_obliques_posterior", "obliques", "thesis ch. 5 (Fig. 5.8): posterior part, ribs to iliac crest, four strands; 4.375 in^2, 1/4 per strand; eqs. B.19-B.20", [
+    (f"EO{i}", point("EOpost_rib_a" if i <= 2 else "EOpost_rib_b"), point("EOpost_crest_a" if i <= 2 else "EOpost_crest_b"),
+     4.375 / 4, ALL, 0.0, f"thesis ch. 5: 4.375 in^2 / 4; ends from {STRAND_CSV} row EO{i} (two Christophy fascicles, EO5 and EO6, each used twice)")
+    for i in range(1, 5)]))
+
+muscles.append(("iliocostalis_lumborum_superficial", "erector_spinae", "thesis ch. 5 (Fig. 5.9): superficial part, iliac crest to the rib angles, three strands; 1.89 in^2, 1/3 per strand; eqs. B.21-B.22", [
+    (f"IL{i}", point(f"ILsup_{i}_rib"), point(f"ILsup_{i}_pelvis"), 1.89 / 3, ALL, 0.0,
+     f"thesis ch. 5: 1.89 in^2 / 3; ends from {STRAND_CSV} row IL{i}")
+    for i in range(1, 4)]))
+
+muscles.append(("quadratus_lumborum", "quadratus_lumborum", "thesis ch. 5 (Fig. 5.10): one strand, 12th rib to iliac crest and iliolumbar ligament; 1.4 in^2; eqs. B.23-B.24", [
+    ("QL", point("QL_rib12"), point("QL_iliac"), 1.4, ALL, 0.0, f"thesis ch. 5: 1.4 in^2; ends from {STRAND_CSV} row QL (all 20 Christophy QL fascicles lumped)")]))
+
+ld = [("pelvic", point("LD_rib10_thoracic"), point("deepES_iliac_crest"), 1.22, ALL, 0.0,
+       f"thesis ch. 5: pelvic part 1.22 in^2; ends from {STRAND_CSV} row LDp (ESTIMATE: Lumbar_C_210 has no latissimus; pelvic origin approximated by the posterior iliac crest)")]
+for k in range(2, 6):
+    ld.append((f"L{k}", point("LD_rib10_thoracic"), point(f"L{k}_SP_tip_est"), 2.65 / 5, levels_above(k), 0.0,
+               f"thesis ch. 5: vertebral part 2.65 in^2 / 5; ends from {STRAND_CSV} row LDv{k-1}(L{k}) (ESTIMATE)"))
+ld.append(("sacrum", point("LD_rib10_thoracic"), point("midline_sacrum"), 2.65 / 5, ALL, 0.0,
+           f"thesis ch. 5: vertebral part 2.65 in^2 / 5; ends from {STRAND_CSV} row LDv5(S) (ESTIMATE)"))
+# Eq. B.25 orders the strands L2..L5, pelvic, sacrum; the order does not change any sum.
+muscles.append(("latissimus_dorsi", "latissimus_dorsi", "thesis ch. 5 (Fig. 5.11): line of action on the 10th rib near the spine; pelvic part one strand, vertebral part five strands (L2-L5, sacrum); eqs. B.25-B.26", ld))
+
+ss = [("superficial", point("SSsup_ribs"), point("SSsup_sacrum"), 1.8, ALL, 0.0,
+       f"thesis ch. 5: superficial strand 1.8 in^2; ends from {STRAND_CSV} row SSsup")]
+for k in range(1, 6):
+    ss.append((f"deep_L{k}", point(f"L{k}_TP_deepES"), point("deepES_iliac_crest"), 1.73, levels_from(k), 0.0,
+               f"thesis ch. 5: each deep strand 1.73 in^2 (deep iliocostalis lumped in); ends from {STRAND_CSV} row SSdeep(L{k})"))
+muscles.append(("sacrospinalis", "erector_spinae", "thesis ch. 5 (Fig. 5.12): superficial strand ribs to iliac crest; deep strands from the transverse processes of L1-L5 to the dorsal iliac crest, with the deep iliocostalis lumborum; eqs. B.27-B.28", ss))
+
+# Multifidus (Table B.1, with its level-3 misprint V11->V12 read as V11->V42). A physical strand
+# is listed once with every level at which Table B.1 counts it.
+mf_rows = [r for r in rows("thesis_strands_sagittal.csv") if r["thesis_muscle"] == "Multifidus"]
+mf = {}
+for r in mf_rows:
+    level = "L" + r["strand"].split()[1][1] + "/" + ("S1" if r["strand"].split()[1] == "L5" else "L" + str(int(r["strand"].split()[1][1]) + 1))
+    key = (r["from_landmark"], r["to_landmark"])
+    mf.setdefault(key, []).append((level, r["strand"], r["status"]))
+mf_strands = []
+for (frm, to), uses in mf.items():
+    lv = sorted({u[0] for u in uses}, key=LEVELS.index)
+    area = 2.0 / 5 if lv == ["L5/S1"] else 2.0 / 6
+    table = "; ".join(f"{u[0]} {u[1].split()[2]}" for u in uses)
+    n = 5 if lv == ["L5/S1"] else 6
+    status = "ESTIMATE (an end is estimated)" if any(u[2] == "estimated" for u in uses) else "derived"
+    name = frm.split("_")[0] + "-" + (to.split("_")[0] + ("m" if "mammillary" in to else "") if not to.startswith("MF_sacral") else to.split("_")[2])
+    mf_strands.append((name, point(frm), point(to), area, lv, 0.0,
+                       f"thesis ch. 5: 2 in^2 per level shared by the {n} strands of that level; Table B.1 {table}; ends from {STRAND_CSV} ({status})"))
+muscles.append(("multifidus", "multifidus", "thesis ch. 5 (Fig. 5.13) and Table B.1: from each transverse process three strands to the three spinous processes above; from the sacrum five strands to L5, two to L4, one to L3; eqs. B.29-B.32. At L5/S1 the thesis counts only the five L5 strands (Table B.1), although the L3 and L4 sacral strands cross it too", mf_strands))
+
+# Internal obliques and transversus abdominis act through the lumbodorsal fascia (eq. B.33):
+# one strand per level from the spinous tip to the iliac tuberosity, acting at its level only,
+# rotated by epsilon at levels 3 and 4.
+EPSILON_DEG = 15.0
+for muscle in ["internal_obliques", "transversus_abdominis"]:
+    strands = []
+    for k in range(1, 6):
+        rot = EPSILON_DEG if k in (3, 4) else 0.0
+        strands.append((f"fascia_L{k}", point(f"L{k}_SP_tip_est"), point("PSIS_fascia"), 3.37 / 2, [LEVELS[k - 1]], rot,
+                        "thesis ch. 5: 3.37 in^2 for internal obliques and transversus abdominis together, acting in full on the fascia strand of every level (eq. B.33a); "
+                        "ESTIMATE: split equally between the two muscles (the model sees only the sum, both are group 7); "
+                        + (f"line rotated by epsilon = {EPSILON_DEG} deg (eq. B.33b; thesis range 10-20 deg, midpoint; ESTIMATE); " if rot else "")
+                        + f"ends from {STRAND_CSV} row FA{k}(L{k}) (ESTIMATE)"))
+    muscles.append((muscle, "obliques", "thesis ch. 5 (Fascia, Fig. 5.15) and eqs. B.33-B.34: acts on the lateral edges of the lumbodorsal fascia; a unit pull induces a unit force along the fascia strand at each level", strands))
+
+ligament = [
+    ("ML1", point("L1_SP_tip_est"), point("L2_SP_tip_est"), ["L1/L2"]),
+    ("ML2", point("L2_SP_tip_est"), point("L3_SP_tip_est"), ["L2/L3"]),
+    ("ML3", point("L3_SP_tip_est"), point("midline_sacrum"), ["L3/L4", "L4/L5", "L5/S1"]),
+    ("ML4", point("L4_SP_tip_est"), point("midline_sacrum"), ["L4/L5", "L5/S1"]),
+    ("ML5", point("L5_SP_tip_est"), point("midline_sacrum"), ["L5/S1"]),
+]
+
+# ---------------------------------------------------------------- levels
+# Terminal wedge angles (ESTIMATE): chosen so that each vertebra L2..L5 keeps the wedge between
+# its two endplates from the erect stance to ALPHA_0 (endplate = disc bisector -/+ half wedge,
+# so DWT_(k-1) + DWT_k = DWI_(k-1) + DWI_k - (GAMMA_k - GAMMA_(k-1))), with the one free
+# parameter fixed by least squares on the five DWT. See docs/reference-subject.md.
+gamma = [float(discs[DATA_LEVEL[l]]["est_disc_bisector_inclination_deg"]) for l in LEVELS]
+dwi = [float(discs[DATA_LEVEL[l]]["proposed_DWI_half_angle_deg"]) for l in LEVELS]
+s = [dwi[k - 1] + dwi[k] - (gamma[k] - gamma[k - 1]) for k in range(1, 5)]  # DWT_(k-1) + DWT_k
+# DWT_0 = t; DWT_k = s_(k-1) - DWT_(k-1): DWT_k = a_k + b_k t
+a, b = [0.0], [1.0]
+for k in range(1, 5):
+    a.append(s[k - 1] - a[k - 1])
+    b.append(-b[k - 1])
+t = -sum(ai * bi for ai, bi in zip(a, b)) / sum(bi * bi for bi in b)
+dwt = [round(ai + bi * t, 4) for ai, bi in zip(a, b)]
+
+levels_out = []
+for l, g, w_i, w_t in zip(LEVELS, gamma, dwi, dwt):
+    j = joints[DATA_LEVEL[l]]
+    x, y = xy(float(j["x_rel_L5S1_mm"]), float(j["y_rel_L5S1_mm"]))
+    depth = rng("disc_AP_depth", l)
+    levels_out.append((l, x, y, g, w_i, w_t, round(inch(float(depth["mean"])), 4),
+                       f"centre of rotation: Christophy 2012 joint centre ({DATA_LEVEL[l]}, lumbar_joints.csv source A; taken as the thesis's posterior-third point, ESTIMATE); "
+                       f"GAMMA: disc_geometry_estimates.csv est_disc_bisector_inclination_deg (mean of the chord angles above and below the joint, ESTIMATE); "
+                       f"DWI: disc_geometry_estimates.csv proposed_DWI_half_angle_deg (ESTIMATE, sums to a normal lordosis); "
+                       f"DWT: ESTIMATE, rigid-vertebra least squares (tools/build_reference_subject.py); "
+                       f"disc depth: plausible_ranges.csv disc_AP_depth {l} {depth['mean']} mm ({depth['note'].split('.')[0]})"))
+
+# ---------------------------------------------------------------- masses (ESTIMATE: 75 kg male)
+BODY_MASS_KG = 75.0
+bw_lb = BODY_MASS_KG * LB_PER_KG
+# Segment fractions (Dempster via Winter 2009, body_segment_parameters.csv; Pearsall 1996 for L5).
+THORAX_FRACTION = 0.081 + 0.216 + 2 * 0.050     # head-neck + thorax + two arms
+ABDOMEN_FRACTION = 0.139                         # T12L1-L4L5, shared by L1..L4
+L5_FRACTION = 0.026                              # Pearsall 1996: L5 slice 2.6 %
+jc = {l: (float(joints[DATA_LEVEL[l]]["x_rel_L5S1_mm"]), float(joints[DATA_LEVEL[l]]["y_rel_L5S1_mm"])) for l in LEVELS}
+t12l1 = (float(landmarks["T12_L1_jc_est"]["x_rel_L5S1_mm"]), float(landmarks["T12_L1_jc_est"]["y_rel_L5S1_mm"]))
+above = [t12l1] + [jc[l] for l in LEVELS[:4]]     # joint above L1..L5
+below = [jc[l] for l in LEVELS]                   # joint below L1..L5
+SLICE_ANTERIOR_MM = 20.0                          # Pearsall 1996: trunk CM ~2.0 cm anterior of the vertebral centroid
+slices = []
+for k in range(5):
+    cx = 0.5 * (above[k][0] + below[k][0]) + SLICE_ANTERIOR_MM
+    cy = 0.5 * (above[k][1] + below[k][1])
+    frac = ABDOMEN_FRACTION / 4 if k < 4 else L5_FRACTION
+    slices.append((f"L{k+1}_slice_com", cx, cy, frac))
+target = rng("upper_body_com_rel_L5S1_x"), rng("upper_body_com_rel_L5S1_y")
+tx, ty = float(target[0]["mean"]), float(target[1]["mean"])
+total_frac = THORAX_FRACTION + sum(s_[3] for s_ in slices)
+thx = (tx * total_frac - sum(s_[1] * s_[3] for s_ in slices)) / THORAX_FRACTION
+thy = (ty * total_frac - sum(s_[2] * s_[3] for s_ in slices)) / THORAX_FRACTION
+
+extra_points = [("thorax_com", "thorax", thx, thy,
+                 f"ESTIMATE: placed so that the centre of mass of everything above L5/S1 is at the plausible_ranges.csv upper_body_com_rel_L5S1 mean ({tx:+.0f}, {ty:+.0f}) mm (DERIVED, poorly constrained; calibration candidate)")]
+for name, cx, cy, frac in slices:
+    extra_points.append((name, name.split("_")[0], cx, cy,
+                         f"ESTIMATE: midpoint of the vertebra's joint centres (T12/L1 from thesis_landmarks_sagittal.csv T12_L1_jc_est) moved {SLICE_ANTERIOR_MM:.0f} mm anterior (Pearsall 1996: trunk CM ~2 cm anterior of the vertebral centroid)"))
+masses = [("head_arms_thorax", "thorax_com", round(THORAX_FRACTION * bw_lb, 3),
+           f"ESTIMATE: body mass {BODY_MASS_KG} kg; Dempster via Winter 2009 head-neck 0.081 + thorax 0.216 + 2 arms 2x0.050 of body mass (body_segment_parameters.csv)")]
+for name, cx, cy, frac in slices:
+    masses.append((name.replace("_com", ""), name, round(frac * bw_lb, 3),
+                   f"ESTIMATE: body mass {BODY_MASS_KG} kg; " + ("Dempster abdomen (T12L1-L4L5) 0.139 of body mass shared by L1-L4" if frac != L5_FRACTION else "Pearsall 1996 L5 slice 2.6 % of body mass (plausible_ranges.csv trunk_slice_mass_per_vertebral_level)")))
+
+hs = [r for r in ranges if r["quantity"] == "hip_shoulder_length"][0]
+hip_x = rng("hip_centre_rel_L5S1_x")
+hip_y = rng("hip_centre_rel_L5S1_y")
+
+# ---------------------------------------------------------------- write
+out = []
+w = out.append
+w("# The reference subject: the thesis's lumbar spine model rebuilt from public anatomy.")
+w("# Generated by tools/build_reference_subject.py from ../shared/data/anatomy; edit the script, not")
+w("# this file, unless you calibrate (then say so in docs/reference-subject.md).")
+w("# Units: inches, pounds, lb/in^2, degrees. Axes: +x posterior (the subject faces -x), +y superior.")
+w("# Coordinates below have their origin at the L5/S1 joint centre; [frame] gives the hip joint")
+w("# centre in the same coordinates, and the loader moves the origin there (appendix A).")
+w("schema = 1")
+w('name = "reference"')
+w('description = "Adult male (75 kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables; see docs/reference-subject.md"')
+w("")
+hx, hy = xy(float(hip_x["mean"]), float(hip_y["mean"]))
+w("[frame]")
+w(f"hip_joint_centre = {{ x_in = {num(hx)}, y_in = {num(hy)} }}")
+w(f"source = {q('plausible_ranges.csv hip_centre_rel_L5S1_x/_y (DERIVED from pelvic tilt 13.5 deg, sacral slope 39.5 deg, pelvic thickness 105 mm): hip ' + hip_x['mean'] + ' mm anterior, ' + hip_y['mean'][1:] + ' mm inferior of L5/S1; calibration candidate')}")
+w("")
+w("[model]")
+w("reaction_fraction_limit = 1.5")
+w(f"source = {q('thesis ch. 6.2 allows +/-0.4 of the disc size; a reconstructed subject may need more (Table 8.1 search bracket +/-1.5)')}")
+w("")
+w("[load]")
+w(f"hip_shoulder_length_in = {num(round(inch(float(hs['mean'])), 4))}")
+w(f"source = {q('plausible_ranges.csv hip_shoulder_length ' + hs['mean'] + ' mm (ANSUR II males, SECONDARY); the load hangs from the shoulder on the hip-shoulder line, arms vertical')}")
+for l, x, y, g, w_i, w_t, d, src in levels_out:
+    w("")
+    w("[[level]]")
+    w(f'level = "{l}"')
+    w(f"center_of_rotation = {{ x_in = {num(x)}, y_in = {num(y)} }}")
+    w(f"disc_inclination_deg = {num(g)}")
+    w(f"wedge_initial_deg = {num(w_i)}")
+    w(f"wedge_terminal_deg = {num(w_t)}")
+    w(f"disc_depth_in = {num(d)}")
+    w(f"source = {q(src)}")
+order = [n for n in BODY if n in used_points]
+for name in order:
+    r = landmarks[name]
+    x, y = xy(float(r["x_rel_L5S1_mm"]), float(r["y_rel_L5S1_mm"]))
+    status = "ESTIMATE: " if r["status"] == "estimated" else ""
+    w("")
+    w("[[point]]")
+    w(f'name = "{name}"')
+    w(f'body = "{BODY[name]}"')
+    w(f"x_in = {num(x)}")
+    w(f"y_in = {num(y)}")
+    w(f"source = {q(status + LANDMARK_CSV + ' ' + name + ' (' + r['status'] + ': ' + r['derivation'] + ')')}")
+for name, body, x_mm, y_mm, src in extra_points:
+    x, y = xy(x_mm, y_mm)
+    w("")
+    w("[[point]]")
+    w(f'name = "{name}"')
+    w(f'body = "{body}"')
+    w(f"x_in = {num(x)}")
+    w(f"y_in = {num(y)}")
+    w(f"source = {q(src)}")
+for name, pt, wt, src in masses:
+    w("")
+    w("[[mass]]")
+    w(f'name = "{name}"')
+    w(f'point = "{pt}"')
+    w(f"weight_lb = {num(wt)}")
+    w(f"source = {q(src)}")
+for mname, group, msrc, strands in muscles:
+    w("")
+    w("[[muscle]]")
+    w(f'name = "{mname}"')
+    w(f'group = "{group}"')
+    w(f"source = {q(msrc)}")
+    for sname, frm, to, area, lv, rot, src in strands:
+        w("")
+        w("[[muscle.strand]]")
+        w(f'name = "{sname}"')
+        w(f'from = "{frm}"')
+        w(f'to = "{to}"')
+        w(f"area_in2 = {num(area)}")
+        w("levels = [" + ", ".join(f'"{x}"' for x in lv) + "]")
+        if rot:
+            w(f"line_rotation_deg = {num(rot)}")
+        w(f"source = {q(src)}")
+w("")
+w("[ligament]")
+w('name = "midline"')
+w(f"source = {q('thesis ch. 5 (Midline, Fig. 5.14) and eqs. B.39-B.43: L1 to L2 to L3 one strand; L3, L4, L5 each a strand to the sacrum. ESTIMATE: Lumbar_C_210 has no ligaments; spinous tips estimated')}")
+for name, frm, to, lv in ligament:
+    w("")
+    w("[[ligament.strand]]")
+    w(f'name = "{name}"')
+    w(f'from = "{frm}"')
+    w(f'to = "{to}"')
+    w("levels = [" + ", ".join(f'"{x}"' for x in lv) + "]")
+    w(f"source = {q('ESTIMATE: ends from ' + STRAND_CSV + ' row ' + name + ' (spinous tips = Christophy multifidus insertions moved 15 mm posterior)')}")
+text = "\n".join(out) + "\n"
+
+if "--check" in sys.argv:
+    if OUT.read_text() != text:
+        sys.exit(f"{OUT} differs from what {__file__} writes; rerun it")
+    print("reference.toml is up to date")
+else:
+    OUT.write_text(text)
+    print(f"wrote {OUT} ({len(text)} bytes); DWT = {dwt}; thorax COM = ({thx:.1f}, {thy:.1f}) mm; body weight {bw_lb:.1f} lb")
