@@ -1,0 +1,39 @@
+//! What can go wrong in a command, and the exit status for each.
+
+use std::path::PathBuf;
+
+/// A command that could not be carried out.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum CliError {
+    /// A file could not be read.
+    #[error("cannot read `{path}`: {source}")]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A result file could not be written.
+    #[error("cannot write `{path}`: {source}")]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A subject file is invalid.
+    #[error("{path}: {source}")]
+    Subject {
+        path: PathBuf,
+        #[source]
+        source: lumbar_anatomy::AnatomyError,
+    },
+}
+
+impl CliError {
+    /// 2 for bad input (the user can fix it), 1 for an environment failure.
+    pub(crate) fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Write { .. } => 1,
+            CliError::Read { .. } | CliError::Subject { .. } => 2,
+        }
+    }
+}

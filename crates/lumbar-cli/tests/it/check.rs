@@ -1,0 +1,66 @@
+//! `lumbar check`.
+
+use crate::{assert_bad_input, lumbar, root, text};
+
+#[test]
+fn reference_subject_checks_and_summarises() {
+    let out = lumbar(&["check", "fixtures/subjects/reference.toml"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    for needle in [
+        "ok",
+        "thorax",
+        "erector_spinae",
+        "multifidus",
+        "L5/S1",
+        "muscle strands: 60",
+    ] {
+        assert!(
+            stdout.contains(needle),
+            "summary lacks `{needle}`:\n{stdout}"
+        );
+    }
+}
+
+#[test]
+fn every_bad_subject_exits_2_naming_the_problem() {
+    let dir = root().join("fixtures/invalid");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.starts_with("subject-") {
+            continue;
+        }
+        let body = std::fs::read_to_string(&path).unwrap();
+        // The first line: `# expect: Variant: text in the message`.
+        let want = body
+            .lines()
+            .next()
+            .unwrap()
+            .split_once(": ")
+            .unwrap()
+            .1
+            .split_once(": ")
+            .unwrap()
+            .1;
+        let rel = format!("fixtures/invalid/{name}");
+        let out = lumbar(&["check", &rel]);
+        assert_bad_input(&out, want);
+        assert_bad_input(&out, &rel);
+        n += 1;
+    }
+    assert!(n >= 20);
+}
+
+#[test]
+fn missing_file_exits_2_naming_it() {
+    let out = lumbar(&["check", "no/such/subject.toml"]);
+    assert_bad_input(&out, "no/such/subject.toml");
+}
+
+#[test]
+fn unknown_argument_exits_2_naming_it() {
+    let out = lumbar(&["check", "--frobnicate", "x"]);
+    assert_bad_input(&out, "--frobnicate");
+}
