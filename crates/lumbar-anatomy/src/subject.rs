@@ -222,6 +222,14 @@ impl Subject {
         self.muscle(self.strand(id).muscle).group
     }
 
+    /// All muscle strands with their ids.
+    pub fn strands_with_ids(&self) -> impl Iterator<Item = (StrandId, &Strand)> {
+        self.strands
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (StrandId(i as u16), s))
+    }
+
     /// The strands appendix B counts at `level`, with their ids.
     pub fn strands_at(&self, level: Level) -> impl Iterator<Item = (StrandId, &Strand)> {
         self.strands
