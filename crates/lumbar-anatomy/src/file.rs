@@ -637,9 +637,9 @@ impl SubjectFile {
                 .map(|(l, g)| LevelEntry {
                     level: l.name().to_owned(),
                     center_of_rotation: xy(g.center_of_rotation),
-                    disc_inclination_deg: g.disc_inclination.degrees(),
-                    wedge_initial_deg: g.wedge_initial.degrees(),
-                    wedge_terminal_deg: g.wedge_terminal.degrees(),
+                    disc_inclination_deg: g.disc_inclination.degrees_for_round_trip(),
+                    wedge_initial_deg: g.wedge_initial.degrees_for_round_trip(),
+                    wedge_terminal_deg: g.wedge_terminal.degrees_for_round_trip(),
                     disc_depth_in: g.disc_depth.0,
                     source: g.source.clone(),
                 })
@@ -683,7 +683,7 @@ impl SubjectFile {
                                 to: point_name(st.to),
                                 area_in2: st.area.0,
                                 levels: names(st.levels),
-                                line_rotation_deg: st.line_rotation.degrees(),
+                                line_rotation_deg: st.line_rotation.degrees_for_round_trip(),
                                 source: st.source.clone(),
                             }
                         })

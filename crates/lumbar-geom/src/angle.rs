@@ -29,6 +29,25 @@ impl Angle {
         self.radians.to_degrees()
     }
 
+    /// The angle in degrees, chosen so that [`Angle::from_degrees`] gives back exactly this
+    /// angle wherever such a value lies within a few ulps of [`Angle::degrees`] (for writing
+    /// files that read back unchanged).
+    pub fn degrees_for_round_trip(self) -> f64 {
+        let d = self.degrees();
+        let (mut up, mut down) = (d, d);
+        for _ in 0..16 {
+            if Angle::from_degrees(up) == self {
+                return up;
+            }
+            if Angle::from_degrees(down) == self {
+                return down;
+            }
+            up = up.next_up();
+            down = down.next_down();
+        }
+        d
+    }
+
     /// The angle in radians.
     pub const fn radians(self) -> f64 {
         self.radians
@@ -84,6 +103,14 @@ mod tests {
         fn degrees_round_trip_within_a_few_ulps(deg in -720.0..720.0f64) {
             let back = Angle::from_degrees(deg).degrees();
             prop_assert!((back - deg).abs() <= 4.0 * f64::EPSILON * deg.abs().max(1.0));
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn degrees_for_round_trip_reads_back_exactly(deg in -720.0..720.0f64) {
+            let a = Angle::from_degrees(deg);
+            prop_assert_eq!(Angle::from_degrees(a.degrees_for_round_trip()), a);
         }
     }
 

@@ -60,7 +60,7 @@ pub(crate) fn numeric_fields(text: &str) -> Vec<(usize, usize)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(256))]
 
     /// Perturb one number of the fixture by a small relative amount: whatever loads must
     /// round-trip exactly.
