@@ -1,0 +1,68 @@
+//! Measures what the body-motion rule costs on the reference subject: how far each vertebra's
+//! rigid motion puts its superior joint centre from where the two-arc construction puts it,
+//! and how far the thorax-carried shoulder is from the shoulder on the hip-shoulder line.
+//! Run with `cargo run -p lumbar-kinematics --example mismatch`; docs/kinematics.md quotes it.
+#![allow(clippy::unwrap_used, clippy::print_stdout)]
+
+use lumbar_anatomy::{Body, Level, Subject};
+use lumbar_geom::{Angle, Point2};
+use lumbar_kinematics::flex;
+
+const REFERENCE: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../fixtures/subjects/reference.toml"
+));
+
+fn main() {
+    let s = Subject::from_toml_str(REFERENCE).unwrap();
+    let shoulder_upright = Point2::new(0.0, s.load().hip_shoulder_length.0);
+    println!(
+        "superior joint centre gap (in): the largest over ALPHA in 0..90 step 0.25 deg, at ALPHA (deg)"
+    );
+    println!(
+        "ALPHA_0   L2            L3            L4            L5            | at ALPHA_0: L2..L5                  | thorax: shoulder gap max (in), thorax - L1 rotation at ALPHA_0 (deg)"
+    );
+    for a0 in [8.0, 12.0, 15.5, 29.0, 38.5, 46.25, 48.0] {
+        let mut worst = [(0.0f64, 0.0f64); 4];
+        let mut shoulder_worst = 0.0f64;
+        for k in 0..=360 {
+            let a = 0.25 * f64::from(k);
+            let p = flex(&s, Angle::from_degrees(a0), Angle::from_degrees(a)).unwrap();
+            for (j, body) in [Body::L2, Body::L3, Body::L4, Body::L5]
+                .into_iter()
+                .enumerate()
+            {
+                let above = body.vertebra_level().unwrap().above().unwrap();
+                let gap = p
+                    .body_motion(body)
+                    .apply(s.levels()[above].center_of_rotation)
+                    .distance(p.center_of_rotation(above));
+                if gap > worst[j].0 {
+                    worst[j] = (gap, a);
+                }
+            }
+            let carried = p.body_motion(Body::Thorax).apply(shoulder_upright);
+            shoulder_worst = shoulder_worst.max(carried.distance(p.shoulder()));
+        }
+        let p = flex(&s, Angle::from_degrees(a0), Angle::from_degrees(a0)).unwrap();
+        let at_a0: Vec<String> = [Body::L2, Body::L3, Body::L4, Body::L5]
+            .into_iter()
+            .map(|body| {
+                let above = body.vertebra_level().unwrap().above().unwrap();
+                let gap = p
+                    .body_motion(body)
+                    .apply(s.levels()[above].center_of_rotation)
+                    .distance(p.center_of_rotation(above));
+                format!("{gap:.4}")
+            })
+            .collect();
+        let rel =
+            (p.body_motion(Body::Thorax).rotation() - p.body_motion(Body::L1).rotation()).degrees();
+        print!("{a0:>6.2}  ");
+        for (gap, a) in worst {
+            print!(" {gap:.4} @{a:>5.2}");
+        }
+        println!("  | {}  | {shoulder_worst:.3}, {rel:+.2}", at_a0.join(" "));
+    }
+    let _ = Level::ALL;
+}

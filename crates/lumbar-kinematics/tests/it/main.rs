@@ -1,0 +1,10 @@
+//! Integration tests of lumbar-kinematics: appendix A transcribed and checked against the
+//! code, property tests over random subjects, the body-motion rules, bad input and the report.
+#![allow(clippy::unwrap_used)]
+
+mod against_thesis;
+mod bodies;
+mod common;
+mod errors;
+mod properties;
+mod report;
