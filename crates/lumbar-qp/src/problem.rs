@@ -1,0 +1,367 @@
+//! The domain problem: validated, owned, in the solver's own sign convention.
+
+use faer::{ColRef, Mat, MatRef};
+
+use crate::error::QpError;
+
+/// Names one constraint of a [`Problem`]: its family and its index within that family.
+///
+/// Bounds are numbered by variable: `Lower(j)` is `x_j >= lower_j`, `Upper(j)` is
+/// `x_j <= upper_j`. In files and reports an id reads `{"inequality": 3}`.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum ConstraintId {
+    /// Row `i` of the equality block: `a_i' x = b_i`.
+    Equality(usize),
+    /// Row `i` of the inequality block: `a_i' x >= b_i`.
+    Inequality(usize),
+    /// The lower bound of variable `j`: `x_j >= l_j`.
+    Lower(usize),
+    /// The upper bound of variable `j`: `x_j <= u_j`.
+    Upper(usize),
+}
+
+impl std::fmt::Display for ConstraintId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Equality(i) => write!(f, "equality row {i}"),
+            Self::Inequality(i) => write!(f, "inequality row {i}"),
+            Self::Lower(j) => write!(f, "lower bound of x[{j}]"),
+            Self::Upper(j) => write!(f, "upper bound of x[{j}]"),
+        }
+    }
+}
+
+/// A dense, strictly convex quadratic program
+///
+/// ```text
+/// minimise    1/2 x'Gx + c'x + constant
+/// subject to  A_E x  = b_E          (equalities, thesis D.2)
+///             A_I x >= b_I          (inequalities, thesis D.3)
+///             l <= x <= u           (bounds; infinite entries are absent)
+/// ```
+///
+/// Every number is checked when it enters: finite (bounds may be infinite), dimensions
+/// consistent, `G` symmetric. Whether `G` is positive definite is found by the solver's
+/// Cholesky factorisation and reported as an outcome, not as an error.
+///
+/// Constraint rows are stored transposed (one contiguous faer column per row), so the solver's
+/// inner loops read each normal `a_i` as a slice.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    pub(crate) hessian: Mat<f64>,
+    pub(crate) linear: Vec<f64>,
+    pub(crate) constant: f64,
+    /// `n x m_E`: column `i` is the normal of equality row `i`.
+    pub(crate) eq_normals: Mat<f64>,
+    pub(crate) eq_rhs: Vec<f64>,
+    /// `n x m_I`: column `i` is the normal of inequality row `i`.
+    pub(crate) ineq_normals: Mat<f64>,
+    pub(crate) ineq_lower: Vec<f64>,
+    pub(crate) lower: Vec<f64>,
+    pub(crate) upper: Vec<f64>,
+}
+
+/// Relative asymmetry of `G` accepted (and removed by symmetrising): far above the rounding
+/// of `D'D`-style products, far below any intended asymmetry.
+const SYMMETRY_TOLERANCE: f64 = 1e-10;
+
+fn check_finite_mat(field: &'static str, m: MatRef<'_, f64>) -> Result<(), QpError> {
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            let value = m[(i, j)];
+            if !value.is_finite() {
+                return Err(QpError::NonFinite {
+                    field,
+                    row: i,
+                    col: j,
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_finite_vec(field: &'static str, v: &[f64]) -> Result<(), QpError> {
+    for (i, &value) in v.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(QpError::NonFinite {
+                field,
+                row: i,
+                col: 0,
+                value,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn check_len(field: &'static str, expected: usize, got: usize) -> Result<(), QpError> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(QpError::DimensionMismatch {
+            field,
+            expected,
+            got,
+        })
+    }
+}
+
+fn col_to_vec(c: ColRef<'_, f64>) -> Vec<f64> {
+    (0..c.nrows()).map(|i| c[i]).collect()
+}
+
+impl Problem {
+    /// An unconstrained problem `min 1/2 x'Gx + c'x` with `n = c.len()` variables.
+    ///
+    /// # Errors
+    /// [`QpError::Empty`] if `n = 0`, [`QpError::DimensionMismatch`] if `G` is not `n x n`,
+    /// [`QpError::NonFinite`] for a NaN or infinite entry, [`QpError::AsymmetricHessian`] if
+    /// `G` is not symmetric to 1e-10 relative (a symmetric-enough `G` is symmetrised exactly).
+    pub fn new(hessian: MatRef<'_, f64>, linear: ColRef<'_, f64>) -> Result<Self, QpError> {
+        let n = linear.nrows();
+        if n == 0 {
+            return Err(QpError::Empty);
+        }
+        check_len("hessian rows", n, hessian.nrows())?;
+        check_len("hessian columns", n, hessian.ncols())?;
+        check_finite_mat("hessian", hessian)?;
+        let linear = col_to_vec(linear);
+        check_finite_vec("linear", &linear)?;
+        let scale = (0..n)
+            .flat_map(|j| (0..n).map(move |i| (i, j)))
+            .fold(0.0_f64, |acc, (i, j)| acc.max(hessian[(i, j)].abs()));
+        for j in 0..n {
+            for i in (j + 1)..n {
+                let (lo, up) = (hessian[(i, j)], hessian[(j, i)]);
+                if (lo - up).abs() > SYMMETRY_TOLERANCE * scale.max(f64::MIN_POSITIVE) {
+                    return Err(QpError::AsymmetricHessian {
+                        row: i,
+                        col: j,
+                        lower: lo,
+                        upper: up,
+                    });
+                }
+            }
+        }
+        let hessian = Mat::from_fn(n, n, |i, j| 0.5 * (hessian[(i, j)] + hessian[(j, i)]));
+        Ok(Self {
+            hessian,
+            linear,
+            constant: 0.0,
+            eq_normals: Mat::zeros(n, 0),
+            eq_rhs: Vec::new(),
+            ineq_normals: Mat::zeros(n, 0),
+            ineq_lower: Vec::new(),
+            lower: vec![f64::NEG_INFINITY; n],
+            upper: vec![f64::INFINITY; n],
+        })
+    }
+
+    /// Sets the constant term of the objective (thesis D.1's `a`). It only shifts the objective.
+    ///
+    /// # Errors
+    /// [`QpError::NonFinite`] if `constant` is NaN or infinite.
+    pub fn with_constant(mut self, constant: f64) -> Result<Self, QpError> {
+        check_finite_vec("constant", &[constant])?;
+        self.constant = constant;
+        Ok(self)
+    }
+
+    /// Sets the equality block `A_E x = b_E` (`A_E` is `m_E x n`), replacing any previous one.
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`] or [`QpError::NonFinite`] naming the field.
+    pub fn with_equalities(
+        mut self,
+        matrix: MatRef<'_, f64>,
+        rhs: ColRef<'_, f64>,
+    ) -> Result<Self, QpError> {
+        let n = self.n();
+        check_len("equalities.matrix columns", n, matrix.ncols())?;
+        check_len("equalities.rhs", matrix.nrows(), rhs.nrows())?;
+        check_finite_mat("equalities.matrix", matrix)?;
+        let rhs = col_to_vec(rhs);
+        check_finite_vec("equalities.rhs", &rhs)?;
+        self.eq_normals = matrix.transpose().to_owned();
+        self.eq_rhs = rhs;
+        Ok(self)
+    }
+
+    /// Sets the inequality block `A_I x >= b_I` (`A_I` is `m_I x n`), replacing any previous one.
+    /// A row `a'x <= u` is passed as `-a'x >= -u`; a ranged row as two rows.
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`] or [`QpError::NonFinite`] naming the field.
+    pub fn with_inequalities(
+        mut self,
+        matrix: MatRef<'_, f64>,
+        lower: ColRef<'_, f64>,
+    ) -> Result<Self, QpError> {
+        let n = self.n();
+        check_len("inequalities.matrix columns", n, matrix.ncols())?;
+        check_len("inequalities.lower", matrix.nrows(), lower.nrows())?;
+        check_finite_mat("inequalities.matrix", matrix)?;
+        let lower = col_to_vec(lower);
+        check_finite_vec("inequalities.lower", &lower)?;
+        self.ineq_normals = matrix.transpose().to_owned();
+        self.ineq_lower = lower;
+        Ok(self)
+    }
+
+    /// Sets bounds `lower <= x <= upper`, one entry per variable; `-inf` / `+inf` mean no bound.
+    /// A variable with `lower == upper` is fixed and handled as an equality.
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`], [`QpError::NonFinite`] for a NaN (or a `+inf` lower /
+    /// `-inf` upper bound), [`QpError::BoundsCrossed`] if `lower_j > upper_j`.
+    pub fn with_bounds(mut self, lower: &[f64], upper: &[f64]) -> Result<Self, QpError> {
+        let n = self.n();
+        check_len("bounds.lower", n, lower.len())?;
+        check_len("bounds.upper", n, upper.len())?;
+        for j in 0..n {
+            let (l, u) = (lower[j], upper[j]);
+            if l.is_nan() || l == f64::INFINITY {
+                return Err(QpError::NonFinite {
+                    field: "bounds.lower",
+                    row: j,
+                    col: 0,
+                    value: l,
+                });
+            }
+            if u.is_nan() || u == f64::NEG_INFINITY {
+                return Err(QpError::NonFinite {
+                    field: "bounds.upper",
+                    row: j,
+                    col: 0,
+                    value: u,
+                });
+            }
+            if l > u {
+                return Err(QpError::BoundsCrossed {
+                    index: j,
+                    lower: l,
+                    upper: u,
+                });
+            }
+        }
+        self.lower = lower.to_vec();
+        self.upper = upper.to_vec();
+        Ok(self)
+    }
+
+    /// Replaces the linear term `c` in place (no allocation): the cheap update of a sweep.
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`] or [`QpError::NonFinite`]; the problem is unchanged then.
+    pub fn set_linear(&mut self, linear: &[f64]) -> Result<(), QpError> {
+        check_len("linear", self.n(), linear.len())?;
+        check_finite_vec("linear", linear)?;
+        self.linear.copy_from_slice(linear);
+        Ok(())
+    }
+
+    /// Replaces the right-hand side `b_E` of the equalities in place (no allocation).
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`] or [`QpError::NonFinite`]; the problem is unchanged then.
+    pub fn set_equality_rhs(&mut self, rhs: &[f64]) -> Result<(), QpError> {
+        check_len("equalities.rhs", self.eq_rhs.len(), rhs.len())?;
+        check_finite_vec("equalities.rhs", rhs)?;
+        self.eq_rhs.copy_from_slice(rhs);
+        Ok(())
+    }
+
+    /// Replaces the right-hand side `b_I` of the inequalities in place (no allocation).
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`] or [`QpError::NonFinite`]; the problem is unchanged then.
+    pub fn set_inequality_lower(&mut self, lower: &[f64]) -> Result<(), QpError> {
+        check_len("inequalities.lower", self.ineq_lower.len(), lower.len())?;
+        check_finite_vec("inequalities.lower", lower)?;
+        self.ineq_lower.copy_from_slice(lower);
+        Ok(())
+    }
+
+    /// Number of variables `n`.
+    pub fn n(&self) -> usize {
+        self.linear.len()
+    }
+    /// Number of equality rows `m_E`.
+    pub fn n_equalities(&self) -> usize {
+        self.eq_rhs.len()
+    }
+    /// Number of inequality rows `m_I` (bounds not counted).
+    pub fn n_inequalities(&self) -> usize {
+        self.ineq_lower.len()
+    }
+    /// The Hessian `G` (`n x n`, symmetric).
+    pub fn hessian(&self) -> MatRef<'_, f64> {
+        self.hessian.as_ref()
+    }
+    /// The linear term `c`.
+    pub fn linear(&self) -> ColRef<'_, f64> {
+        ColRef::from_slice(&self.linear)
+    }
+    /// The constant term of the objective.
+    pub fn constant(&self) -> f64 {
+        self.constant
+    }
+    /// The equality matrix `A_E` (`m_E x n`; a transposed view of the stored normals).
+    pub fn equality_matrix(&self) -> MatRef<'_, f64> {
+        self.eq_normals.as_ref().transpose()
+    }
+    /// The equality right-hand side `b_E`.
+    pub fn equality_rhs(&self) -> ColRef<'_, f64> {
+        ColRef::from_slice(&self.eq_rhs)
+    }
+    /// The inequality matrix `A_I` (`m_I x n`).
+    pub fn inequality_matrix(&self) -> MatRef<'_, f64> {
+        self.ineq_normals.as_ref().transpose()
+    }
+    /// The inequality lower sides `b_I` in `A_I x >= b_I`.
+    pub fn inequality_lower(&self) -> ColRef<'_, f64> {
+        ColRef::from_slice(&self.ineq_lower)
+    }
+    /// Lower bounds (`-inf` where absent).
+    pub fn lower_bounds(&self) -> &[f64] {
+        &self.lower
+    }
+    /// Upper bounds (`+inf` where absent).
+    pub fn upper_bounds(&self) -> &[f64] {
+        &self.upper
+    }
+
+    /// The objective `1/2 x'Gx + c'x + constant` at `x` (`x.len()` must be `n`).
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`] if `x` has the wrong length.
+    pub fn objective(&self, x: &[f64]) -> Result<f64, QpError> {
+        check_len("x", self.n(), x.len())?;
+        Ok(self.objective_unchecked(x))
+    }
+
+    pub(crate) fn objective_unchecked(&self, x: &[f64]) -> f64 {
+        let n = self.n();
+        let mut f = self.constant;
+        for j in 0..n {
+            let col = self.hessian.col_as_slice(j);
+            f += x[j] * (0.5 * crate::kernels::dot(col, x) + self.linear[j]);
+        }
+        f
+    }
+
+    /// Whether `id` names a constraint that exists in this problem (a finite bound for bounds).
+    pub fn has_constraint(&self, id: ConstraintId) -> bool {
+        match id {
+            ConstraintId::Equality(i) => i < self.n_equalities(),
+            ConstraintId::Inequality(i) => i < self.n_inequalities(),
+            ConstraintId::Lower(j) => j < self.n() && self.lower[j].is_finite(),
+            ConstraintId::Upper(j) => j < self.n() && self.upper[j].is_finite(),
+        }
+    }
+}

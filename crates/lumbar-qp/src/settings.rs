@@ -1,0 +1,56 @@
+//! Solver settings: defaults, checks, no strings.
+
+use crate::error::SettingsError;
+
+/// Settings of [`ActiveSetSolver`](crate::ActiveSetSolver). A settings file may override one
+/// field; the others keep the defaults documented here.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Settings {
+    /// Most iterations (each one step, one constraint added or one released, phase 1 and
+    /// phase 2 together) before giving up with an iteration-limit outcome. Default 5000.
+    pub max_iterations: usize,
+    /// Largest constraint violation accepted, relative to `1 + |b_i|` of the row (rows are
+    /// compared as given, not normalised). Default 1e-9.
+    pub feasibility_tolerance: f64,
+    /// A multiplier counts as negative (and its constraint is released) only below
+    /// `-optimality_tolerance * max(1, |Gx + c|_inf) / |a_i|`. Default 1e-12.
+    pub optimality_tolerance: f64,
+    /// A constraint whose normal, in the metric of `G`, has a component of relative size below
+    /// this outside the span of the working set is linearly dependent on it and is not added.
+    /// Default 1e-11.
+    pub dependency_tolerance: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            max_iterations: 5000,
+            feasibility_tolerance: 1e-9,
+            optimality_tolerance: 1e-12,
+            dependency_tolerance: 1e-11,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`SettingsError`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        if self.max_iterations == 0 {
+            return Err(SettingsError::ZeroIterations);
+        }
+        for (field, value) in [
+            ("feasibility_tolerance", self.feasibility_tolerance),
+            ("optimality_tolerance", self.optimality_tolerance),
+            ("dependency_tolerance", self.dependency_tolerance),
+        ] {
+            if !(value.is_finite() && value > 0.0 && value < 1.0) {
+                return Err(SettingsError::Tolerance { field, value });
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,1214 @@
+//! The primal active-set method of thesis appendix D, on the Cholesky-transformed problem.
+//!
+//! # Representation
+//!
+//! With `G = L L'` the solver keeps `J = L^-T Q` (`Q` orthogonal) and an upper triangular `R`
+//! such that `J' N = [R; 0]`, where the columns of `N` are the normals of the working set
+//! (thesis D.24: this is the QR factorisation of `L^-1 N`). Then `J'GJ = I`, so
+//!
+//! * the null-space basis of D.28 is `Z = J2` (the last `n - t` columns of `J`), and the
+//!   projected Hessian `Z'GZ` of D.14 is the identity: the step of D.16-D.17 is
+//!   `p = -J2 J2' (Gx + c)` with no reduced Cholesky factor to keep up to date;
+//! * the Kuhn-Tucker multipliers of D.29-D.33 solve `R lambda = J1' (Gx + c)`, by back
+//!   substitution, exactly as in D.33.
+//!
+//! Adding a constraint rotates `J' a` into `R` with `n - t - 1` Givens rotations; releasing
+//! one removes a column of `R` and restores its triangle with Givens rotations. No QR is
+//! recomputed during a solve.
+//!
+//! # What appendix D leaves out
+//!
+//! * **Phase 1.** If the start is infeasible, the solver minimises one elastic variable
+//!   `s >= 0` over `a_i'x + s >= b_i` (all inequalities and bounds), with the equalities held,
+//!   by the same active-set machinery in `n + 1` dimensions with `J = I` (an LP: steepest
+//!   descent in the null space, the ratio test without the unit step cap). It stops as soon
+//!   as `s` reaches 0. If the LP optimum has `s > 0` the problem is infeasible, and the
+//!   constraints with positive multipliers at that optimum are a certificate (Farkas): they
+//!   cannot all hold at once.
+//! * **Degeneracy and cycling.** Blocking constraints are always independent of the working
+//!   set in exact arithmetic; numerically each addition is checked and a dependent candidate
+//!   is skipped for that step. After a run of zero-length steps the selection of the
+//!   constraint to add and to release switches to Bland's smallest-index rule, which cannot
+//!   cycle, until a step of positive length is taken.
+//! * **Equalities** (and fixed variables) enter the working set first and are never released.
+//! * **Non-positive-definite `G`**: the Cholesky factorisation reports the failed pivot.
+//! * **Iteration limit** on phase 1 and phase 2 together.
+
+use faer::ColRef;
+use faer::dyn_stack::MemBuffer;
+
+use crate::error::QpError;
+use crate::kernels::{self, axpy, dot, givens, norm_inf, rotate, two_cols};
+use crate::outcome::{Kkt, MultipliersRef, Outcome, Solution};
+use crate::problem::{ConstraintId, Problem};
+use crate::settings::Settings;
+
+/// Which phase an iteration-limit outcome stopped in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// Phase 1: looking for a feasible point (the iterate is not feasible).
+    FindFeasible,
+    /// Phase 2: minimising from a feasible point (the iterate is feasible).
+    Minimise,
+}
+
+/// The result of a solve, without data (read the data from the solver). `Copy`, no allocation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Status {
+    /// `x` is optimal: feasible and Kuhn-Tucker conditions satisfied to tolerance.
+    Optimal,
+    /// No point satisfies all constraints. [`ActiveSetSolver::conflicting`] names a set of
+    /// constraints that cannot hold together; `violation` is the least achievable largest
+    /// violation found by phase 1.
+    Infeasible {
+        /// The least largest violation (in the units of the rows) phase 1 could reach.
+        violation: f64,
+    },
+    /// `G` is not positive definite: the Cholesky pivot `pivot` was `value <= 0` (or too
+    /// small relative to the largest diagonal entry).
+    NotPositiveDefinite {
+        /// The index of the failed pivot.
+        pivot: usize,
+        /// The value found there.
+        value: f64,
+    },
+    /// `max_iterations` was reached; the solver holds the last iterate.
+    IterationLimit {
+        /// The phase the solver was in (in phase 1 the iterate is not feasible).
+        phase: Phase,
+    },
+    /// Rounding produced a non-finite number (a hopelessly ill-conditioned problem); no
+    /// iterate is reported.
+    NumericalBreakdown,
+}
+
+/// A pivot of `G`'s Cholesky factor below this times the largest diagonal entry means `G` is
+/// not (numerically) positive definite: its condition number would exceed 1e14.
+const PIVOT_TINY: f64 = 1e-14;
+/// A step component `a'p` counts as moving towards a constraint only below
+/// `-STEP_TINY * |a| * |p|`: below rounding of the product itself.
+const STEP_TINY: f64 = 1e-12;
+/// The projected gradient counts as zero below this times `|J'g|`.
+const STATIONARY_TINY: f64 = 1e-14;
+/// Zero-length steps in a row before the anti-cycling (Bland) rule takes over.
+const DEGENERATE_RUN: usize = 3;
+/// Residuals are recomputed from scratch (not updated) every this many iterations.
+const REFRESH_EVERY: usize = 32;
+
+const NOT_IN: usize = usize::MAX;
+
+/// A reusable dense active-set QP solver. Build it once (it sizes its workspace); solves of
+/// problems no larger than the largest seen so far do not allocate.
+///
+/// ```
+/// use lumbar_qp::{ActiveSetSolver, Problem, Settings, Status, faer::{mat, col}};
+/// // min (x0 - 1)^2 + (x1 - 2)^2  s.t.  x0 + x1 <= 2
+/// let p = Problem::new(mat![[2.0, 0.0], [0.0, 2.0]].as_ref(), col![-2.0, -4.0].as_ref())?
+///     .with_inequalities(mat![[-1.0, -1.0]].as_ref(), col![-2.0].as_ref())?;
+/// let mut solver = ActiveSetSolver::new(Settings::default())?;
+/// assert_eq!(solver.solve(&p)?, Status::Optimal);
+/// assert!((solver.x()[0] - 0.5).abs() < 1e-12 && (solver.x()[1] - 1.5).abs() < 1e-12);
+/// // A nearby problem, warm-started from the previous working set:
+/// let ws = solver.working_set().to_vec();
+/// let p2 = p.clone().with_constant(1.0)?;
+/// assert_eq!(solver.solve_from(&p2, &ws)?, Status::Optimal);
+/// assert_eq!(solver.iterations(), 0); // the old working set was checked and is still optimal
+/// # Ok::<(), lumbar_qp::QpError>(())
+/// ```
+#[derive(Debug)]
+pub struct ActiveSetSolver {
+    settings: Settings,
+    ws: Workspace,
+}
+
+/// faer's scratch memory for the large-n Cholesky (`MemBuffer` has no `Debug`).
+struct Scratch(MemBuffer);
+
+impl std::fmt::Debug for Scratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Scratch")
+    }
+}
+
+#[derive(Debug, Default)]
+struct Workspace {
+    // sizes of the current problem
+    n: usize,
+    me: usize,
+    mi: usize,
+    /// number of internal constraints: me + mi + 2n, plus the elastic bound s >= 0
+    m: usize,
+    // factorisation
+    nd: usize,
+    t: usize,
+    ld: usize,
+    j: Vec<f64>,
+    r: Vec<f64>,
+    linv_t: Vec<f64>,
+    chol: Vec<f64>,
+    mem: Option<Scratch>,
+    mem_dim: usize,
+    w: Vec<usize>,
+    w_save: Vec<usize>,
+    pos: Vec<usize>,
+    fixed: Vec<bool>,
+    // vectors
+    x: Vec<f64>,
+    g: Vec<f64>,
+    d: Vec<f64>,
+    dk: Vec<f64>,
+    p: Vec<f64>,
+    lam: Vec<f64>,
+    res: Vec<f64>,
+    ap: Vec<f64>,
+    anorm: Vec<f64>,
+    skip: Vec<bool>,
+    // results
+    status: Option<Status>,
+    iterations: usize,
+    objective: f64,
+    kkt: Kkt,
+    mult_eq: Vec<f64>,
+    mult_ineq: Vec<f64>,
+    mult_lo: Vec<f64>,
+    mult_up: Vec<f64>,
+    working_set: Vec<ConstraintId>,
+    conflicting: Vec<ConstraintId>,
+}
+
+/// The internal kinds of constraint, by internal index.
+#[derive(Clone, Copy, Debug)]
+enum Kind {
+    Eq(usize),
+    Ineq(usize),
+    Lo(usize),
+    Up(usize),
+    Elastic,
+}
+
+fn resize<T: Clone>(v: &mut Vec<T>, len: usize, value: T) {
+    if v.len() != len {
+        v.clear();
+        v.resize(len, value);
+    }
+}
+
+impl ActiveSetSolver {
+    /// A solver with these settings and an empty workspace (sized at the first solve).
+    ///
+    /// # Errors
+    /// [`QpError::Settings`] if the settings do not validate.
+    pub fn new(settings: Settings) -> Result<Self, QpError> {
+        settings.validate()?;
+        Ok(Self {
+            settings,
+            ws: Workspace::default(),
+        })
+    }
+
+    /// A solver whose workspace is already sized for `problem` (and anything smaller), so
+    /// that not even the first solve allocates.
+    ///
+    /// # Errors
+    /// [`QpError::Settings`] if the settings do not validate.
+    pub fn for_problem(problem: &Problem, settings: Settings) -> Result<Self, QpError> {
+        let mut s = Self::new(settings)?;
+        s.ws.size_for(problem);
+        Ok(s)
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Solves from a cold start: the equality-constrained minimiser, then phase 1 if it is not
+    /// feasible, then phase 2.
+    ///
+    /// # Errors
+    /// None for a validated [`Problem`] today; the `Result` is kept for input checks.
+    pub fn solve(&mut self, problem: &Problem) -> Result<Status, QpError> {
+        self.solve_from(problem, &[])
+    }
+
+    /// Solves warm-started from a previous working set (e.g. [`ActiveSetSolver::working_set`]
+    /// of the previous problem of a sweep). The solver first factorises that working set and
+    /// computes its equality-constrained minimiser and multipliers: if that point is feasible
+    /// and every multiplier is non-negative it is optimal and the solve ends after this one
+    /// check (0 iterations). Otherwise phase 2 (or phase 1, if the point is infeasible) goes on
+    /// from there. Ids that are dependent on the others are skipped.
+    ///
+    /// # Errors
+    /// [`QpError::UnknownConstraint`] if an id does not exist in `problem`.
+    pub fn solve_from(
+        &mut self,
+        problem: &Problem,
+        working_set: &[ConstraintId],
+    ) -> Result<Status, QpError> {
+        for &id in working_set {
+            if !problem.has_constraint(id) {
+                return Err(QpError::UnknownConstraint { id });
+            }
+        }
+        let status = self.ws.run(problem, &self.settings, working_set);
+        self.ws.status = Some(status);
+        Ok(status)
+    }
+
+    /// The status of the last solve (`None` before the first).
+    pub fn status(&self) -> Option<Status> {
+        self.ws.status
+    }
+    /// The last iterate (`n` entries; zeros after a non-convex or broken-down solve).
+    pub fn x(&self) -> ColRef<'_, f64> {
+        ColRef::from_slice(&self.ws.x[..self.ws.n])
+    }
+    /// The objective at [`ActiveSetSolver::x`], constant included.
+    pub fn objective(&self) -> f64 {
+        self.ws.objective
+    }
+    /// Iterations of the last solve (steps plus releases, phase 1 and 2).
+    pub fn iterations(&self) -> usize {
+        self.ws.iterations
+    }
+    /// The Kuhn-Tucker multipliers at [`ActiveSetSolver::x`], zero off the working set.
+    pub fn multipliers(&self) -> MultipliersRef<'_> {
+        MultipliersRef {
+            equalities: &self.ws.mult_eq,
+            inequalities: &self.ws.mult_ineq,
+            lower: &self.ws.mult_lo,
+            upper: &self.ws.mult_up,
+        }
+    }
+    /// The final working set: equalities first, then the active inequalities and bounds in
+    /// the order they were added. Pass it to [`ActiveSetSolver::solve_from`] to warm-start.
+    pub fn working_set(&self) -> &[ConstraintId] {
+        &self.ws.working_set
+    }
+    /// After [`Status::Infeasible`]: constraints that cannot all be satisfied together.
+    pub fn conflicting(&self) -> &[ConstraintId] {
+        &self.ws.conflicting
+    }
+    /// Kuhn-Tucker residuals at [`ActiveSetSolver::x`] (absolute; see [`Kkt`]).
+    pub fn kkt(&self) -> Kkt {
+        self.ws.kkt
+    }
+
+    /// The last solve as an owned [`Outcome`] (this allocates; the accessors above do not).
+    /// `None` before the first solve.
+    pub fn outcome(&self) -> Option<Outcome> {
+        let status = self.ws.status?;
+        let solution = || Solution {
+            x: self.x().to_owned(),
+            objective: self.objective(),
+            multipliers: self.multipliers().to_owned(),
+            working_set: self.working_set().to_vec(),
+            iterations: self.iterations(),
+            kkt: self.kkt(),
+        };
+        Some(match status {
+            Status::Optimal => Outcome::Optimal(solution()),
+            Status::Infeasible { violation } => Outcome::Infeasible {
+                conflicting: self.conflicting().to_vec(),
+                violation,
+                iterations: self.iterations(),
+            },
+            Status::NotPositiveDefinite { pivot, value } => {
+                Outcome::NotPositiveDefinite { pivot, value }
+            }
+            Status::IterationLimit { phase } => Outcome::IterationLimit {
+                iterations: self.iterations(),
+                last: (phase == Phase::Minimise).then(solution),
+            },
+            Status::NumericalBreakdown => Outcome::NumericalBreakdown,
+        })
+    }
+}
+
+/// Solves `problem` cold with default settings and returns the owned outcome: the one-call
+/// entry point for callers that do not reuse a workspace.
+///
+/// # Errors
+/// See [`ActiveSetSolver::solve`].
+pub fn solve(problem: &Problem) -> Result<Outcome, QpError> {
+    let mut solver = ActiveSetSolver::for_problem(problem, Settings::default())?;
+    solver.solve(problem)?;
+    solver.outcome().ok_or(QpError::Empty)
+}
+
+impl Workspace {
+    fn size_for(&mut self, pb: &Problem) {
+        let (n, me, mi) = (pb.n(), pb.n_equalities(), pb.n_inequalities());
+        let m = me + mi + 2 * n + 1;
+        let n1 = n + 1;
+        self.n = n;
+        self.me = me;
+        self.mi = mi;
+        self.m = m;
+        resize(&mut self.j, n1 * n1, 0.0);
+        resize(&mut self.r, n1 * n1, 0.0);
+        resize(&mut self.linv_t, n * n, 0.0);
+        resize(&mut self.chol, n * n, 0.0);
+        if self.mem.is_none() || n > self.mem_dim {
+            let mut mem = MemBuffer::new(kernels::cholesky_scratch(n));
+            if n >= kernels::FAER_MIN_DIM {
+                // faer's matrix products allocate a thread-local packing buffer (4 MiB) on
+                // first use: run the set-up once on the identity so that solves never do.
+                self.chol.fill(0.0);
+                for i in 0..n {
+                    self.chol[i * n + i] = 1.0;
+                }
+                let _identity_is_definite = kernels::cholesky_inverse(
+                    &mut self.chol,
+                    &mut self.linv_t,
+                    n,
+                    PIVOT_TINY,
+                    &mut mem,
+                );
+            }
+            self.mem = Some(Scratch(mem));
+            self.mem_dim = n;
+        }
+        if self.w.capacity() < n1 {
+            self.w = Vec::with_capacity(n1);
+            self.w_save = Vec::with_capacity(n1);
+        }
+        resize(&mut self.pos, m, NOT_IN);
+        resize(&mut self.fixed, n, false);
+        for v in [
+            &mut self.x,
+            &mut self.g,
+            &mut self.d,
+            &mut self.dk,
+            &mut self.p,
+            &mut self.lam,
+        ] {
+            resize(v, n1, 0.0);
+        }
+        for v in [&mut self.res, &mut self.ap, &mut self.anorm] {
+            resize(v, m, 0.0);
+        }
+        resize(&mut self.skip, m, false);
+        resize(&mut self.mult_eq, me, 0.0);
+        resize(&mut self.mult_ineq, mi, 0.0);
+        resize(&mut self.mult_lo, n, 0.0);
+        resize(&mut self.mult_up, n, 0.0);
+        if self.working_set.capacity() < n1 {
+            self.working_set = Vec::with_capacity(n1);
+        }
+        if self.conflicting.capacity() < n1 + me {
+            self.conflicting = Vec::with_capacity(n1 + me);
+        }
+    }
+
+    #[inline]
+    fn kind(&self, k: usize) -> Kind {
+        let (me, mi, n) = (self.me, self.mi, self.n);
+        if k < me {
+            Kind::Eq(k)
+        } else if k < me + mi {
+            Kind::Ineq(k - me)
+        } else if k < me + mi + n {
+            Kind::Lo(k - me - mi)
+        } else if k < me + mi + 2 * n {
+            Kind::Up(k - me - mi - n)
+        } else {
+            Kind::Elastic
+        }
+    }
+
+    fn id(&self, k: usize) -> ConstraintId {
+        match self.kind(k) {
+            Kind::Eq(i) => ConstraintId::Equality(i),
+            Kind::Ineq(i) => ConstraintId::Inequality(i),
+            Kind::Lo(j) => ConstraintId::Lower(j),
+            Kind::Up(j) => ConstraintId::Upper(j),
+            // The elastic bound of phase 1 never leaves the solver; callers skip it.
+            Kind::Elastic => ConstraintId::Upper(usize::MAX),
+        }
+    }
+
+    fn index_of(&self, id: ConstraintId) -> usize {
+        let (me, mi, n) = (self.me, self.mi, self.n);
+        match id {
+            ConstraintId::Equality(i) => i,
+            ConstraintId::Inequality(i) => me + i,
+            ConstraintId::Lower(j) => me + mi + j,
+            ConstraintId::Upper(j) => me + mi + n + j,
+        }
+    }
+
+    /// Equality-like: never released, sign-free multiplier.
+    #[inline]
+    fn is_equality(&self, k: usize) -> bool {
+        match self.kind(k) {
+            Kind::Eq(_) => true,
+            Kind::Lo(j) => self.fixed[j],
+            _ => false,
+        }
+    }
+
+    /// Right-hand side of constraint `k` in `a'x >= b` form.
+    #[inline]
+    fn rhs(&self, pb: &Problem, k: usize) -> f64 {
+        match self.kind(k) {
+            Kind::Eq(i) => pb.eq_rhs[i],
+            Kind::Ineq(i) => pb.ineq_lower[i],
+            Kind::Lo(j) => pb.lower[j],
+            Kind::Up(j) => -pb.upper[j],
+            Kind::Elastic => 0.0,
+        }
+    }
+
+    /// `a_k . v` for an `n`-vector `v` (the elastic component is not included).
+    #[inline]
+    fn normal_dot(&self, pb: &Problem, k: usize, v: &[f64]) -> f64 {
+        match self.kind(k) {
+            Kind::Eq(i) => dot(pb.eq_normals.col_as_slice(i), v),
+            Kind::Ineq(i) => dot(pb.ineq_normals.col_as_slice(i), v),
+            Kind::Lo(j) => v[j],
+            Kind::Up(j) => -v[j],
+            Kind::Elastic => 0.0,
+        }
+    }
+
+    /// The inequality-like constraints that exist (finite bounds; the upper bound of a fixed
+    /// variable is represented by its lower bound, as an equality).
+    #[inline]
+    fn present(&self, pb: &Problem, k: usize) -> bool {
+        match self.kind(k) {
+            Kind::Eq(_) | Kind::Ineq(_) => true,
+            Kind::Lo(j) => pb.lower[j].is_finite(),
+            Kind::Up(j) => pb.upper[j].is_finite() && !self.fixed[j],
+            Kind::Elastic => false,
+        }
+    }
+
+    /// `dk = J' a_k` in the current dimension `nd` (phase 1 adds the elastic component 1 for
+    /// inequality-like constraints, and `a = e_s` for the elastic bound).
+    fn jt_normal(&mut self, pb: &Problem, k: usize, phase1: bool) {
+        let (nd, ld, n) = (self.nd, self.ld, self.n);
+        let elastic = phase1 && !self.is_equality(k);
+        let kind = self.kind(k);
+        for c in 0..nd {
+            let col = &self.j[c * ld..c * ld + nd];
+            let mut v = match kind {
+                Kind::Eq(i) => dot(pb.eq_normals.col_as_slice(i), &col[..n]),
+                Kind::Ineq(i) => dot(pb.ineq_normals.col_as_slice(i), &col[..n]),
+                Kind::Lo(j) => col[j],
+                Kind::Up(j) => -col[j],
+                Kind::Elastic => 0.0,
+            };
+            if elastic || matches!(kind, Kind::Elastic) {
+                v += col[n];
+            }
+            self.dk[c] = v;
+        }
+    }
+
+    /// Whether `dk` has a part outside the span of the working set.
+    fn independent(&self, tol: f64) -> bool {
+        let nd = self.nd;
+        let tail: f64 = self.dk[self.t..nd].iter().map(|v| v * v).sum();
+        let head: f64 = self.dk[..self.t].iter().map(|v| v * v).sum();
+        tail > tol * tol * (tail + head) && tail > 0.0
+    }
+
+    /// Adds constraint `k` with `dk = J'a_k` already computed and checked independent.
+    fn add_column(&mut self, k: usize) {
+        let (nd, ld, t) = (self.nd, self.ld, self.t);
+        for c in ((t + 1)..nd).rev() {
+            let (cs, sn, rr) = givens(self.dk[c - 1], self.dk[c]);
+            self.dk[c - 1] = rr;
+            self.dk[c] = 0.0;
+            if sn != 0.0 {
+                let (a, b) = two_cols(&mut self.j, ld, c - 1, c);
+                rotate(cs, sn, &mut a[..nd], &mut b[..nd]);
+            }
+        }
+        self.r[t * ld..t * ld + t + 1].copy_from_slice(&self.dk[..=t]);
+        self.w.push(k);
+        self.pos[k] = t;
+        self.t = t + 1;
+    }
+
+    /// Computes `J'a_k`, checks independence and adds; `false` (nothing changed) if dependent.
+    fn try_add(&mut self, pb: &Problem, k: usize, phase1: bool, tol: f64) -> bool {
+        self.jt_normal(pb, k, phase1);
+        if self.independent(tol) {
+            self.add_column(k);
+            true
+        } else {
+            false
+        }
+    }
+
+    /// Releases working-set position `q` and refreshes the released row's residual (in
+    /// phase 1 a member's residual `a'x - b = -s` moves with `s` while it is not tracked).
+    fn release(&mut self, pb: &Problem, q: usize) {
+        let k = self.w[q];
+        self.drop_at(q);
+        let n = self.n;
+        self.res[k] = self.normal_dot(pb, k, &self.x[..n]) - self.rhs(pb, k);
+    }
+
+    /// Releases the working-set entry at position `q`.
+    fn drop_at(&mut self, q: usize) {
+        let (nd, ld, t) = (self.nd, self.ld, self.t);
+        let k = self.w.remove(q);
+        self.pos[k] = NOT_IN;
+        for (i, &kk) in self.w.iter().enumerate().skip(q) {
+            self.pos[kk] = i;
+        }
+        // shift columns q+1..t of R left by one
+        for c in q..t - 1 {
+            let (dst, src) = two_cols(&mut self.r, ld, c, c + 1);
+            dst[..=c + 1].copy_from_slice(&src[..=c + 1]);
+        }
+        // restore the triangle: zero R[i+1][i] for i = q..t-2
+        for i in q..t.saturating_sub(1) {
+            let (a, b) = (self.r[i * ld + i], self.r[i * ld + i + 1]);
+            let (cs, sn, rr) = givens(a, b);
+            self.r[i * ld + i] = rr;
+            self.r[i * ld + i + 1] = 0.0;
+            for c in (i + 1)..(t - 1) {
+                let (x, y) = (self.r[c * ld + i], self.r[c * ld + i + 1]);
+                self.r[c * ld + i] = cs * x + sn * y;
+                self.r[c * ld + i + 1] = cs * y - sn * x;
+            }
+            if sn != 0.0 {
+                let (a, b) = two_cols(&mut self.j, ld, i, i + 1);
+                rotate(cs, sn, &mut a[..nd], &mut b[..nd]);
+            }
+        }
+        self.t = t - 1;
+    }
+
+    /// Resets the factorisation to `J = L^-T` (phase 2, dimension `n`) with an empty working set.
+    fn reset_phase2(&mut self) {
+        let n = self.n;
+        self.nd = n;
+        self.ld = n;
+        self.t = 0;
+        for &k in &self.w {
+            self.pos[k] = NOT_IN;
+        }
+        self.w.clear();
+        self.j[..n * n].copy_from_slice(&self.linv_t);
+    }
+
+    /// Resets to `J = I` in dimension `n + 1` (phase 1) with an empty working set.
+    fn reset_phase1(&mut self) {
+        let n1 = self.n + 1;
+        self.nd = n1;
+        self.ld = n1;
+        self.t = 0;
+        for &k in &self.w {
+            self.pos[k] = NOT_IN;
+        }
+        self.w.clear();
+        self.j[..n1 * n1].fill(0.0);
+        for i in 0..n1 {
+            self.j[i * n1 + i] = 1.0;
+        }
+    }
+
+    /// `d = J' v` over the first `nd` entries of `v`.
+    fn jt_vec(&mut self, use_g: bool) {
+        let (nd, ld) = (self.nd, self.ld);
+        let v = if use_g { &self.g } else { &self.p };
+        for c in 0..nd {
+            self.d[c] = dot(&self.j[c * ld..c * ld + nd], &v[..nd]);
+        }
+    }
+
+    /// `lam = R^-1 d[..t]` (thesis D.33, back substitution).
+    fn multipliers_from_d(&mut self) {
+        let (t, ld) = (self.t, self.ld);
+        for i in (0..t).rev() {
+            let mut s = self.d[i];
+            for c in (i + 1)..t {
+                s -= self.r[c * ld + i] * self.lam[c];
+            }
+            self.lam[i] = s / self.r[i * ld + i];
+        }
+    }
+
+    /// `g = G x + c` (phase 2).
+    fn gradient(&mut self, pb: &Problem) {
+        let n = self.n;
+        for i in 0..n {
+            self.g[i] = dot(pb.hessian.col_as_slice(i), &self.x[..n]) + pb.linear[i];
+        }
+    }
+
+    /// Residuals `a_k'x - b_k` of every existing constraint, from scratch.
+    fn residuals(&mut self, pb: &Problem) {
+        let n = self.n;
+        for k in 0..self.m - 1 {
+            if self.is_equality(k) || self.present(pb, k) {
+                self.res[k] = self.normal_dot(pb, k, &self.x[..n]) - self.rhs(pb, k);
+            } else {
+                self.res[k] = 0.0;
+            }
+        }
+    }
+
+    fn run(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> Status {
+        for &k in &self.w {
+            if let Some(p) = self.pos.get_mut(k) {
+                *p = NOT_IN;
+            }
+        }
+        self.w.clear();
+        self.size_for(pb);
+        let n = self.n;
+        self.iterations = 0;
+        self.working_set.clear();
+        self.conflicting.clear();
+        self.mult_eq.fill(0.0);
+        self.mult_ineq.fill(0.0);
+        self.mult_lo.fill(0.0);
+        self.mult_up.fill(0.0);
+        self.x.fill(0.0);
+        self.objective = pb.constant;
+        self.kkt = Kkt::default();
+        for &k in &self.w {
+            self.pos[k] = NOT_IN;
+        }
+        self.w.clear();
+        self.t = 0;
+        for j in 0..n {
+            self.fixed[j] = pb.lower[j] == pb.upper[j];
+        }
+        for k in 0..self.m - 1 {
+            self.anorm[k] = match self.kind(k) {
+                Kind::Eq(i) => {
+                    kernels::dot(pb.eq_normals.col_as_slice(i), pb.eq_normals.col_as_slice(i))
+                        .sqrt()
+                }
+                Kind::Ineq(i) => {
+                    let a = pb.ineq_normals.col_as_slice(i);
+                    dot(a, a).sqrt()
+                }
+                _ => 1.0,
+            };
+        }
+        self.anorm[self.m - 1] = 1.0;
+
+        // Thesis figure D.1, step 1: is G positive definite?
+        for c in 0..n {
+            self.chol[c * n..c * n + n].copy_from_slice(pb.hessian.col_as_slice(c));
+        }
+        let Some(mem) = self.mem.as_mut() else {
+            return Status::NumericalBreakdown;
+        };
+        if let Err(e) =
+            kernels::cholesky_inverse(&mut self.chol, &mut self.linv_t, n, PIVOT_TINY, &mut mem.0)
+        {
+            return Status::NotPositiveDefinite {
+                pivot: e.pivot,
+                value: e.value,
+            };
+        }
+
+        // Working set: equalities, then the warm start.
+        self.reset_phase2();
+        let dep = st.dependency_tolerance;
+        for k in 0..self.me + 2 * n + self.mi {
+            if self.is_equality(k) {
+                let _dependent = !self.try_add(pb, k, false, dep);
+            }
+        }
+        for &id in warm {
+            let mut k = self.index_of(id);
+            if let ConstraintId::Upper(j) = id
+                && self.fixed[j]
+            {
+                k = self.index_of(ConstraintId::Lower(j));
+            }
+            if self.pos[k] == NOT_IN {
+                let _dependent = !self.try_add(pb, k, false, dep);
+            }
+        }
+
+        // The minimiser on the working set: x = -J2 J2'c + J1 R^-T b_W.
+        self.eqp_point(pb);
+        if !self.x[..n].iter().all(|v| v.is_finite()) {
+            self.x.fill(0.0);
+            return Status::NumericalBreakdown;
+        }
+        self.residuals(pb);
+
+        // Equalities (and fixed variables) that were dependent must still hold.
+        let mut bad_eq = None;
+        for k in 0..self.m - 1 {
+            if self.is_equality(k) && self.pos[k] == NOT_IN {
+                let tol = st.feasibility_tolerance * (1.0 + self.rhs(pb, k).abs());
+                if self.res[k].abs() > tol {
+                    bad_eq = Some(k);
+                    break;
+                }
+            }
+        }
+        if let Some(k) = bad_eq {
+            // A dependent, inconsistent equality: it and the equalities it depends on.
+            let viol = self.res[k].abs();
+            self.conflicting.push(self.id(k));
+            for &kk in &self.w {
+                if self.is_equality(kk) {
+                    self.conflicting.push(self.id(kk));
+                }
+            }
+            self.finish(pb, false);
+            return Status::Infeasible { violation: viol };
+        }
+
+        let mut worst = 0.0_f64;
+        let mut worst_k = NOT_IN;
+        for k in 0..self.m - 1 {
+            if self.pos[k] == NOT_IN && !self.is_equality(k) && self.present(pb, k) {
+                let tol = st.feasibility_tolerance * (1.0 + self.rhs(pb, k).abs());
+                if self.res[k] < -tol && -self.res[k] > worst {
+                    worst = -self.res[k];
+                    worst_k = k;
+                }
+            }
+        }
+        let mut stationary = true;
+        if worst_k != NOT_IN {
+            match self.phase1(pb, st, worst_k, worst) {
+                Ok(()) => stationary = false,
+                Err(status) => {
+                    self.finish(pb, false);
+                    return status;
+                }
+            }
+        }
+        let status = self.phase2(pb, st, stationary);
+        self.finish(
+            pb,
+            status == Status::Optimal || matches!(status, Status::IterationLimit { .. }),
+        );
+        if !self.x[..n].iter().all(|v| v.is_finite()) || !self.objective.is_finite() {
+            self.x.fill(0.0);
+            self.objective = pb.constant;
+            self.working_set.clear();
+            return Status::NumericalBreakdown;
+        }
+        status
+    }
+
+    fn eqp_point(&mut self, pb: &Problem) {
+        let (n, t, ld) = (self.n, self.t, self.ld);
+        self.g[..n].copy_from_slice(&pb.linear);
+        self.jt_vec(true);
+        self.x[..n].fill(0.0);
+        for c in t..n {
+            let coef = -self.d[c];
+            axpy(coef, &self.j[c * ld..c * ld + n], &mut self.x[..n]);
+        }
+        // w = R^-T b_W by forward substitution (column i of R is contiguous); reuse lam.
+        for i in 0..t {
+            let b = self.rhs(pb, self.w[i]);
+            let s = dot(&self.r[i * ld..i * ld + i], &self.lam[..i]);
+            self.lam[i] = (b - s) / self.r[i * ld + i];
+        }
+        for c in 0..t {
+            let coef = self.lam[c];
+            axpy(coef, &self.j[c * ld..c * ld + n], &mut self.x[..n]);
+        }
+    }
+
+    /// Ratio test (thesis D.18-D.23) over the inequality-like constraints off the working set.
+    /// `p` holds the step (with `p[n]` the elastic component in phase 1). Fills `ap` with
+    /// `a_k'p` (x part only). Returns `(alpha_max, k)` (`k = NOT_IN` if nothing blocks).
+    fn ratio_test(&mut self, pb: &Problem, phase1: bool, bland: bool) -> (f64, usize) {
+        let n = self.n;
+        let pnorm = norm_inf(&self.p[..self.nd]);
+        let ps = if phase1 { self.p[n] } else { 0.0 };
+        let s = if phase1 { self.x[n] } else { 0.0 };
+        let mut best = f64::INFINITY;
+        let mut best_k = NOT_IN;
+        let mut best_rate = 0.0;
+        for k in 0..self.m - 1 {
+            if self.pos[k] != NOT_IN || self.is_equality(k) || !self.present(pb, k) {
+                continue;
+            }
+            let apx = self.normal_dot(pb, k, &self.p[..n]);
+            self.ap[k] = apx;
+            if self.skip[k] {
+                continue;
+            }
+            let ap = apx + ps;
+            let rate = -ap / self.anorm[k];
+            if rate > STEP_TINY * pnorm {
+                let alpha = (self.res[k] + s).max(0.0) / -ap;
+                let better = alpha < best
+                    || (alpha == best && if bland { k < best_k } else { rate > best_rate });
+                if better {
+                    best = alpha;
+                    best_k = k;
+                    best_rate = rate;
+                }
+            }
+        }
+        if phase1 {
+            let k = self.m - 1; // the elastic bound s >= 0
+            if self.pos[k] == NOT_IN && ps < 0.0 {
+                let alpha = s.max(0.0) / -ps;
+                if alpha <= best {
+                    best = alpha;
+                    best_k = k;
+                }
+            }
+        }
+        (best, best_k)
+    }
+
+    /// Moves `x` by `alpha p` and updates the residuals off the working set.
+    fn step(&mut self, pb: &Problem, alpha: f64, phase1: bool) {
+        let nd = self.nd;
+        for i in 0..nd {
+            self.x[i] += alpha * self.p[i];
+        }
+        for k in 0..self.m - 1 {
+            if self.pos[k] == NOT_IN && !self.is_equality(k) && self.present(pb, k) {
+                self.res[k] += alpha * self.ap[k];
+            }
+        }
+        let _ = phase1;
+    }
+
+    fn clear_skips(&mut self) {
+        self.skip.fill(false);
+    }
+
+    /// Phase 1: minimise the elastic variable `s` from `(x, s0)`.
+    fn phase1(&mut self, pb: &Problem, st: &Settings, first: usize, s0: f64) -> Result<(), Status> {
+        let n = self.n;
+        let dep = st.dependency_tolerance;
+        self.reset_phase1();
+        self.x[n] = s0;
+        for k in 0..self.m - 1 {
+            if self.is_equality(k) {
+                let _dependent = !self.try_add(pb, k, true, dep);
+            }
+        }
+        let _added = self.try_add(pb, first, true, dep);
+        let mut degenerate = 0usize;
+        self.clear_skips();
+        loop {
+            if self.iterations >= st.max_iterations {
+                return Err(Status::IterationLimit {
+                    phase: Phase::FindFeasible,
+                });
+            }
+            if self.iterations % REFRESH_EVERY == REFRESH_EVERY - 1 {
+                self.residuals(pb);
+            }
+            let (nd, ld, t) = (self.nd, self.ld, self.t);
+            // d = J' e_s: row n of J.
+            for c in 0..nd {
+                self.d[c] = self.j[c * ld + n];
+            }
+            let dn = norm_inf(&self.d[..nd]);
+            let yn = norm_inf(&self.d[t..nd]);
+            let bland = degenerate >= DEGENERATE_RUN;
+            if yn <= STATIONARY_TINY * dn.max(f64::MIN_POSITIVE) {
+                self.multipliers_from_d();
+                let q = self.pick_release(bland, 0.0, st);
+                if let Some(q) = q {
+                    self.release(pb, q);
+                    self.iterations += 1;
+                    self.clear_skips();
+                    continue;
+                }
+                // LP optimum with s > 0: infeasible unless s is within tolerance.
+                let s = self.x[n];
+                let bmax = self
+                    .w
+                    .iter()
+                    .map(|&k| self.rhs(pb, k).abs())
+                    .fold(0.0, f64::max);
+                if s <= st.feasibility_tolerance * (1.0 + bmax) {
+                    self.x[n] = 0.0;
+                    break;
+                }
+                let lmax = norm_inf(&self.lam[..t]);
+                for i in 0..t {
+                    let k = self.w[i];
+                    if matches!(self.kind(k), Kind::Elastic) {
+                        continue;
+                    }
+                    let keep = if self.is_equality(k) {
+                        self.lam[i].abs() > 1e-12 * lmax
+                    } else {
+                        self.lam[i] > 1e-12 * lmax
+                    };
+                    if keep {
+                        let id = self.id(k);
+                        self.conflicting.push(id);
+                    }
+                }
+                self.conflicting.sort_unstable();
+                self.x[n] = 0.0;
+                return Err(Status::Infeasible { violation: s });
+            }
+            // p = -J2 J2' e_s
+            self.p[..nd].fill(0.0);
+            for c in t..nd {
+                let coef = -self.d[c];
+                let (jc, p) = (&self.j[c * ld..c * ld + nd], &mut self.p[..nd]);
+                axpy(coef, jc, p);
+            }
+            if !self.p[..nd].iter().all(|v| v.is_finite()) {
+                return Err(Status::NumericalBreakdown);
+            }
+            let (alpha, k) = self.ratio_test(pb, true, bland);
+            if k == NOT_IN || !alpha.is_finite() {
+                return Err(Status::NumericalBreakdown);
+            }
+            let elastic = k == self.m - 1;
+            if !elastic {
+                self.jt_normal(pb, k, true);
+                if !self.independent(dep) {
+                    self.skip[k] = true;
+                    continue;
+                }
+            }
+            self.step(pb, alpha, true);
+            self.iterations += 1;
+            degenerate = if alpha == 0.0 { degenerate + 1 } else { 0 };
+            self.clear_skips();
+            if elastic || self.x[n] <= 0.0 {
+                self.x[n] = 0.0;
+                break;
+            }
+            self.add_column(k);
+        }
+        // Phase 2 starts from the phase-1 working set (its inequality-like members are active).
+        self.w_save.clear();
+        for &k in &self.w {
+            if !self.is_equality(k) && !matches!(self.kind(k), Kind::Elastic) {
+                self.w_save.push(k);
+            }
+        }
+        self.reset_phase2();
+        for k in 0..self.m - 1 {
+            if self.is_equality(k) {
+                let _dependent = !self.try_add(pb, k, false, dep);
+            }
+        }
+        for i in 0..self.w_save.len() {
+            let k = self.w_save[i];
+            let _dependent = !self.try_add(pb, k, false, dep);
+        }
+        self.residuals(pb);
+        Ok(())
+    }
+
+    /// The working-set position to release: the most negative scaled multiplier of an
+    /// inequality-like member (thesis D.4 step 1 ii), or under Bland's rule the one with the
+    /// smallest index. `gscale` scales the tolerance (|g|_inf in phase 2, 0 in phase 1).
+    fn pick_release(&self, bland: bool, gscale: f64, st: &Settings) -> Option<usize> {
+        let tol = st.optimality_tolerance * gscale.max(1.0);
+        let mut best: Option<(usize, f64)> = None;
+        for i in 0..self.t {
+            let k = self.w[i];
+            if self.is_equality(k) {
+                continue;
+            }
+            let v = self.lam[i] * self.anorm.get(k).copied().unwrap_or(1.0);
+            if v < -tol {
+                let better = match best {
+                    None => true,
+                    Some((bi, bv)) => {
+                        if bland {
+                            k < self.w[bi]
+                        } else {
+                            v < bv
+                        }
+                    }
+                };
+                if better {
+                    best = Some((i, v));
+                }
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+
+    fn phase2(&mut self, pb: &Problem, st: &Settings, mut stationary: bool) -> Status {
+        let n = self.n;
+        let dep = st.dependency_tolerance;
+        let mut degenerate = 0usize;
+        self.clear_skips();
+        loop {
+            if self.iterations >= st.max_iterations {
+                return Status::IterationLimit {
+                    phase: Phase::Minimise,
+                };
+            }
+            if self.iterations % REFRESH_EVERY == REFRESH_EVERY - 1 {
+                self.residuals(pb);
+            }
+            let (ld, t) = (self.ld, self.t);
+            self.gradient(pb);
+            self.jt_vec(true);
+            if !stationary {
+                let dn = norm_inf(&self.d[..n]);
+                let yn = norm_inf(&self.d[t..n]);
+                if yn <= STATIONARY_TINY * dn.max(f64::MIN_POSITIVE) {
+                    stationary = true;
+                }
+            }
+            let bland = degenerate >= DEGENERATE_RUN;
+            if stationary {
+                self.multipliers_from_d();
+                let gscale = norm_inf(&self.g[..n]);
+                match self.pick_release(bland, gscale, st) {
+                    None => return Status::Optimal,
+                    Some(q) => {
+                        self.release(pb, q);
+                        self.iterations += 1;
+                        self.clear_skips();
+                        stationary = false;
+                        continue;
+                    }
+                }
+            }
+            // p = -J2 J2' g (thesis D.16-D.17 with Z = J2 and Z'GZ = I)
+            self.p[..n].fill(0.0);
+            for c in t..n {
+                let coef = -self.d[c];
+                let (jc, p) = (&self.j[c * ld..c * ld + n], &mut self.p[..n]);
+                axpy(coef, jc, p);
+            }
+            if !self.p[..n].iter().all(|v| v.is_finite()) {
+                return Status::NumericalBreakdown;
+            }
+            let (alpha_max, k) = self.ratio_test(pb, false, bland);
+            let blocked = k != NOT_IN && alpha_max < 1.0;
+            if blocked {
+                self.jt_normal(pb, k, false);
+                if !self.independent(dep) {
+                    self.skip[k] = true;
+                    continue;
+                }
+            }
+            let alpha = if blocked { alpha_max } else { 1.0 };
+            self.step(pb, alpha, false);
+            self.iterations += 1;
+            degenerate = if alpha == 0.0 { degenerate + 1 } else { 0 };
+            self.clear_skips();
+            if blocked {
+                self.add_column(k);
+                stationary = false;
+            } else {
+                stationary = true;
+            }
+        }
+    }
+
+    /// Fills the results: objective, multipliers by family, working set, KKT residuals.
+    fn finish(&mut self, pb: &Problem, with_multipliers: bool) {
+        let n = self.n;
+        if self.nd != n {
+            // ended in phase 1: report x only
+            self.nd = n;
+        }
+        self.residuals(pb);
+        self.gradient(pb);
+        self.objective = 0.5 * dot(&self.x[..n], &self.g[..n])
+            + 0.5 * dot(&self.x[..n], &pb.linear)
+            + pb.constant;
+        if with_multipliers && self.ld == n {
+            self.jt_vec(true);
+            self.multipliers_from_d();
+            for i in 0..self.t {
+                let k = self.w[i];
+                let l = self.lam[i];
+                match self.kind(k) {
+                    Kind::Eq(e) => self.mult_eq[e] = l,
+                    Kind::Ineq(e) => self.mult_ineq[e] = l,
+                    Kind::Lo(j) => {
+                        if self.fixed[j] && l < 0.0 {
+                            self.mult_up[j] = -l;
+                        } else {
+                            self.mult_lo[j] = l;
+                        }
+                    }
+                    Kind::Up(j) => self.mult_up[j] = l,
+                    Kind::Elastic => {}
+                }
+                let id = if let Kind::Lo(j) = self.kind(k) {
+                    if self.fixed[j] && l < 0.0 {
+                        ConstraintId::Upper(j)
+                    } else {
+                        ConstraintId::Lower(j)
+                    }
+                } else {
+                    self.id(k)
+                };
+                self.working_set.push(id);
+            }
+        }
+        // KKT residuals
+        let mut primal = 0.0_f64;
+        let mut dual = 0.0_f64;
+        let mut comp = 0.0_f64;
+        for k in 0..self.m - 1 {
+            let eq = self.is_equality(k);
+            if !eq && !self.present(pb, k) {
+                continue;
+            }
+            let r = self.res[k];
+            let lam = match self.kind(k) {
+                Kind::Eq(i) => self.mult_eq[i],
+                Kind::Ineq(i) => self.mult_ineq[i],
+                Kind::Lo(j) => self.mult_lo[j],
+                Kind::Up(j) => self.mult_up[j],
+                Kind::Elastic => 0.0,
+            };
+            if eq {
+                primal = primal.max(r.abs());
+            } else {
+                primal = primal.max((-r).max(0.0));
+                dual = dual.max((-lam).max(0.0));
+                comp = comp.max((lam * r).abs());
+            }
+            if let Kind::Lo(j) = self.kind(k)
+                && self.fixed[j]
+            {
+                dual = dual.max((-self.mult_up[j]).max(0.0));
+                comp = comp.max((self.mult_up[j] * r).abs());
+            }
+        }
+        // stationarity: g - A_E'l_E - A_I'l_I - l_lo + l_up
+        self.p[..n].copy_from_slice(&self.g[..n]);
+        for i in 0..self.me {
+            let l = self.mult_eq[i];
+            if l != 0.0 {
+                axpy(-l, pb.eq_normals.col_as_slice(i), &mut self.p[..n]);
+            }
+        }
+        for i in 0..self.mi {
+            let l = self.mult_ineq[i];
+            if l != 0.0 {
+                axpy(-l, pb.ineq_normals.col_as_slice(i), &mut self.p[..n]);
+            }
+        }
+        for j in 0..n {
+            self.p[j] += self.mult_up[j] - self.mult_lo[j];
+        }
+        let stat = norm_inf(&self.p[..n]);
+        self.kkt = Kkt {
+            primal,
+            dual,
+            complementarity: comp,
+            stationarity: stat,
+        };
+    }
+}

@@ -1,0 +1,10 @@
+//! Integration tests of lumbar-qp: oracles, properties, outcomes, files, Maros-Meszaros.
+#![allow(clippy::unwrap_used)]
+
+mod against_quadprog;
+mod common;
+mod files;
+mod maros_meszaros;
+mod outcomes;
+mod properties;
+mod warm_start;

@@ -1,0 +1,78 @@
+//! Warm starts along sweeps: the same answers as cold solves, and fewer iterations.
+
+use crate::common::{rel_diff, thesis_shape};
+use lumbar_qp::{ActiveSetSolver, ConstraintId, Settings, Status};
+
+/// A sweep: the linear term and the row bounds move slowly; each problem is warm-started from
+/// the previous working set and compared with a cold solve.
+#[test]
+fn warm_starts_along_a_sweep_match_cold_solves_with_fewer_iterations() {
+    let mut cold = ActiveSetSolver::new(Settings::default()).unwrap();
+    let mut warm = ActiveSetSolver::new(Settings::default()).unwrap();
+    let (mut it_cold, mut it_warm, mut zero_iteration) = (0, 0, 0);
+    for seed in 0..40u64 {
+        let base = thesis_shape(seed, true, seed % 2 == 0);
+        let mut problem = base.problem();
+        let mut ws: Vec<ConstraintId> = Vec::new();
+        for step in 0..50 {
+            let t = step as f64 * 0.01;
+            let c: Vec<f64> = base
+                .c
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v * (1.0 + t) + 0.3 * t * (i as f64).sin())
+                .collect();
+            problem.set_linear(&c).unwrap();
+            let b: Vec<f64> = base.ineq.iter().map(|r| r.1 - 0.2 * t).collect();
+            problem.set_inequality_lower(&b).unwrap();
+            assert_eq!(cold.solve(&problem).unwrap(), Status::Optimal);
+            assert_eq!(warm.solve_from(&problem, &ws).unwrap(), Status::Optimal);
+            let xc: Vec<f64> = cold.x().iter().copied().collect();
+            let xw: Vec<f64> = warm.x().iter().copied().collect();
+            assert!(
+                rel_diff(&xw, &xc) <= 1e-9,
+                "seed {seed} step {step}: {xw:?} vs {xc:?}"
+            );
+            it_cold += cold.iterations();
+            it_warm += warm.iterations();
+            if warm.iterations() == 0 {
+                zero_iteration += 1;
+            }
+            ws.clear();
+            ws.extend_from_slice(warm.working_set());
+        }
+    }
+    assert!(
+        it_warm * 2 < it_cold,
+        "warm {it_warm} vs cold {it_cold} iterations"
+    );
+    assert!(
+        zero_iteration > 1000,
+        "the old working set was still optimal only {zero_iteration} times of 2000"
+    );
+}
+
+/// Any working set, even a bad one (infeasible, dependent, not optimal), gives the optimum.
+#[test]
+fn a_wrong_warm_start_still_reaches_the_optimum() {
+    let mut cold = ActiveSetSolver::new(Settings::default()).unwrap();
+    let mut warm = ActiveSetSolver::new(Settings::default()).unwrap();
+    for seed in 0..200u64 {
+        let p = thesis_shape(seed, true, false).problem();
+        assert_eq!(cold.solve(&p).unwrap(), Status::Optimal);
+        let m = p.n_inequalities();
+        let ws: Vec<ConstraintId> = (0..m)
+            .filter(|i| (seed as usize + i).is_multiple_of(3))
+            .map(ConstraintId::Inequality)
+            .chain([ConstraintId::Inequality(0)])
+            .collect();
+        assert_eq!(
+            warm.solve_from(&p, &ws).unwrap(),
+            Status::Optimal,
+            "seed {seed}"
+        );
+        let xc: Vec<f64> = cold.x().iter().copied().collect();
+        let xw: Vec<f64> = warm.x().iter().copied().collect();
+        assert!(rel_diff(&xw, &xc) <= 1e-9, "seed {seed}");
+    }
+}
