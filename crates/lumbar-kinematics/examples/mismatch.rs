@@ -64,5 +64,35 @@ fn main() {
         }
         println!("  | {}  | {shoulder_worst:.3}, {rel:+.2}", at_a0.join(" "));
     }
-    let _ = Level::ALL;
+    // The root rule against the 10-degree march: the smallest ratio of the previous image's
+    // distance to the other root to its distance to the root taken (> 1: the march agrees).
+    let mut worst = (f64::INFINITY, 0.0, 0.0, Level::L1);
+    for a0 in [8.0, 12.0, 15.5, 29.0, 38.5, 46.25, 48.0] {
+        let mut previous = flex(&s, Angle::from_degrees(a0), Angle::ZERO).unwrap();
+        for k in 1..=7 {
+            let a = 10.0 * f64::from(k);
+            if a >= a0 {
+                break;
+            }
+            let p = flex(&s, Angle::from_degrees(a0), Angle::from_degrees(a)).unwrap();
+            let c5 = p.center_of_rotation(Level::L5);
+            for l in [Level::L4, Level::L3, Level::L2, Level::L1] {
+                let u = p.center_of_rotation(l);
+                let d = (u - c5) * (1.0 / (u - c5).norm());
+                let below = p.center_of_rotation(l.below().unwrap());
+                let foot = c5 + d * (below - c5).dot(d);
+                let other = foot + (foot - u);
+                let prev = previous.center_of_rotation(l);
+                let ratio = prev.distance(other) / prev.distance(u);
+                if ratio < worst.0 {
+                    worst = (ratio, a0, a, l);
+                }
+            }
+            previous = p;
+        }
+    }
+    println!(
+        "root rule vs 10-degree march: smallest (distance from the previous image to the other root / to the root taken) = {:.2} at ALPHA_0 = {}, ALPHA = {}, {}",
+        worst.0, worst.1, worst.2, worst.3
+    );
 }

@@ -257,3 +257,70 @@ fn a6_a7_on_the_reference_subject() {
         );
     }
 }
+
+/// The other intersection of level `l`'s line (through L5/S1 and the placed centre) with the
+/// circle about the level below: the mirror image of the placed centre through the foot of
+/// the perpendicular from the circle's centre.
+fn other_root(p: &lumbar_kinematics::Posture, l: Level) -> Point2 {
+    let c5 = p.center_of_rotation(Level::L5);
+    let u = p.center_of_rotation(l);
+    let centre = p.center_of_rotation(l.below().unwrap());
+    let d = (u - c5) * (1.0 / (u - c5).norm());
+    let foot = c5 + d * (centre - c5).dot(d);
+    foot + (foot - u)
+}
+
+#[test]
+fn each_ten_degree_image_is_nearer_the_upper_root() {
+    // A.27-A.32 as a statement about flex's output: at each 10-degree image the previous image
+    // is nearer the root flex takes than the other root. (The march tests check the same
+    // through a transcription; this one names the margin.) The other root is checked to lie
+    // on the same circle and line, so it is the other intersection.
+    let s = reference();
+    for a0 in TABLE_8_1_ALPHA0_DEG {
+        let mut previous = flex(&s, deg(a0), deg(0.0)).unwrap();
+        for k in 1..=7 {
+            let a = 10.0 * f64::from(k);
+            if a >= a0 {
+                break; // hip flexion: no roots to choose
+            }
+            let p = flex(&s, deg(a0), deg(a)).unwrap();
+            for l in [Level::L4, Level::L3, Level::L2, Level::L1] {
+                let u = p.center_of_rotation(l);
+                let other = other_root(&p, l);
+                let below = p.center_of_rotation(l.below().unwrap());
+                assert!((other.distance(below) - u.distance(below)).abs() < 1e-9);
+                let prev = previous.center_of_rotation(l);
+                assert!(
+                    prev.distance(u) < prev.distance(other),
+                    "{l} at {a} (ALPHA_0 {a0}): {} vs {} in",
+                    prev.distance(u),
+                    prev.distance(other)
+                );
+            }
+            previous = p;
+        }
+    }
+}
+
+#[test]
+fn small_alpha0_needs_the_signed_beta() {
+    // Table 8.1's ALPHA_0 = 8 deg: L3/L4 and L4/L5 lie anterior of the ALPHA_0 line, so their
+    // BETA is negative; with A.12's unsigned arccos the erect stance would not come back.
+    let s = reference();
+    let p = flex(&s, deg(8.0), deg(0.0)).unwrap();
+    assert!(p.beta(Level::L4).degrees() < -7.0 && p.beta(Level::L3).degrees() < 0.0);
+    assert!(p.beta(Level::L1).degrees() > 0.0);
+    for k in 1..900 {
+        let a0 = 0.1 * f64::from(k);
+        let p = flex(&s, deg(a0), deg(0.0)).unwrap();
+        for l in Level::ALL {
+            assert_close(
+                p.center_of_rotation(l),
+                s.levels()[l].center_of_rotation,
+                1e-12,
+                "upright",
+            );
+        }
+    }
+}
