@@ -32,16 +32,17 @@
 //!
 //! `DA_i` is measured counter-clockwise from the anterior horizontal; at the erect stance it is
 //! GAMMA_i, positive when the anterior end of the disc bisector points down (L5/S1: +27.8 deg in
-//! the reference subject). The shear unit is anterior along the bisector, `(-cos DA_i, -sin
-//! DA_i)`; the compression unit is perpendicular to it, towards the joint below, `(sin DA_i,
-//! -cos DA_i)` (the shear unit turned by +90 deg). From ALPHA_0 on, `DA_i = ALPHA` and the shear
-//! unit is perpendicular to the hip-shoulder line. The centre of reaction for a fraction `f` of
-//! the disc depth (positive anterior of the disc centre) is `u_i + (1/6 + f) depth s_i`.
+//! the reference subject). The shear unit is anterior along the bisector,
+//! `(-cos DA_i, -sin DA_i)`; the compression unit is perpendicular to it, towards the joint
+//! below, `(sin DA_i, -cos DA_i)` (the shear unit turned by +90 deg). From ALPHA_0 on,
+//! `DA_i = ALPHA` and the shear unit is perpendicular to the hip-shoulder line. The centre of
+//! reaction for a fraction `f` of the disc depth (positive anterior of the disc centre) is
+//! `u_i + (1/6 + f) depth s_i`.
 //!
-//! Each vertebra L_k turns by the change of its inferior endplate's inclination, `(DA_k - DW_k)
-//! - (GAMMA_k - DWI_k)`, about its inferior joint's centre, which it carries along; the thorax
-//! turns by ALPHA and is carried by L1; the pelvis moves only during hip flexion.
-//! `docs/kinematics.md` explains the choices and measures what they cost.
+//! Each vertebra L_k turns by the change of its inferior endplate's inclination,
+//! `(DA_k - DW_k) - (GAMMA_k - DWI_k)`, about its inferior joint's centre, which it carries
+//! along; the thorax turns by ALPHA and is carried by L1; the pelvis moves only during hip
+//! flexion. `docs/kinematics.md` explains the choices and measures what they cost.
 //!
 //! # Example
 //!

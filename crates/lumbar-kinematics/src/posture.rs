@@ -69,12 +69,18 @@ pub struct Posture {
 /// geometry and angle, a line of A.14 misses its circle; [`KinematicsError::NonFinitePosture`]
 /// if the subject's numbers are so large that a coordinate overflows.
 pub fn flex(subject: &Subject, alpha0: Angle, flexion: Angle) -> Result<Posture, KinematicsError> {
-    let alpha0_deg = alpha0.degrees();
-    if !(alpha0_deg > 0.0 && alpha0_deg < 90.0) {
-        return Err(KinematicsError::Alpha0OutOfRange { alpha0_deg });
+    // Compared in radians: `Angle::from_degrees(90.0).radians()` is FRAC_PI_2 exactly, so the
+    // ends of the ranges are not blurred by a degree round trip.
+    let right_angle = std::f64::consts::FRAC_PI_2;
+    let alpha0_rad = alpha0.radians();
+    if !(alpha0_rad.is_finite() && alpha0_rad > 0.0 && alpha0_rad < right_angle) {
+        return Err(KinematicsError::Alpha0OutOfRange {
+            alpha0_deg: alpha0.degrees(),
+        });
     }
+    let flexion_rad = flexion.radians();
     let flexion_deg = flexion.degrees();
-    if !((0.0..=90.0).contains(&flexion_deg)) {
+    if !(flexion_rad.is_finite() && (0.0..=right_angle).contains(&flexion_rad)) {
         return Err(KinematicsError::FlexionOutOfRange { flexion_deg });
     }
     let geometry = subject.levels();
