@@ -1,7 +1,7 @@
 //! [`flex`]: a subject, ALPHA_0 and a flexion angle give a [`Posture`].
 
 use lumbar_anatomy::{Body, Level, PerLevel, PointId, Subject};
-use lumbar_geom::{Angle, Point2, Vec2};
+use lumbar_geom::{Angle, Inches, Point2, Vec2};
 
 use crate::error::KinematicsError;
 use crate::motion::RigidMotion;
@@ -254,6 +254,19 @@ impl Posture {
         let depth_in = self.levels[level].disc_depth_in;
         Ok(self.center_of_rotation(level)
             + self.shear_unit(level) * ((1.0 / 6.0 + fraction) * depth_in))
+    }
+
+    /// The centre of the disc at `level`: on the bisector, `depth / 6` anterior of the centre of
+    /// rotation (the center of reaction at fraction 0).
+    pub fn disc_center(&self, level: Level) -> Point2 {
+        self.center_of_rotation(level)
+            + self.shear_unit(level) * (self.levels[level].disc_depth_in / 6.0)
+    }
+
+    /// The disc's anterior-posterior depth along its bisector at `level` (the subject's
+    /// `disc_depth`; [`center_of_reaction`](Self::center_of_reaction)'s fractions are of it).
+    pub fn disc_depth(&self, level: Level) -> Inches {
+        Inches(self.levels[level].disc_depth_in)
     }
 
     /// The subject's limit on |fraction| for [`center_of_reaction`](Self::center_of_reaction).

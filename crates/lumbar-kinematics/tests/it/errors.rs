@@ -93,6 +93,8 @@ fn center_of_reaction_on_the_disc_bisector() {
         let at = |f: f64| p.center_of_reaction(l, f).unwrap();
         assert!(at(-1.0 / 6.0).distance(u) < 1e-15);
         let centre = at(0.0);
+        assert!(centre.distance(p.disc_center(l)) < 1e-15);
+        assert_eq!(p.disc_depth(l).0, depth);
         assert!(((centre - u).dot(p.shear_unit(l)) - depth / 6.0).abs() < 1e-14);
         assert!((centre - u).cross(p.shear_unit(l)).abs() < 1e-14);
         assert!(((at(0.5) - u).norm() - 2.0 * depth / 3.0).abs() < 1e-14);
