@@ -15,9 +15,10 @@ use crate::posture::{Arc, Posture};
 /// readable table, rounded.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct PoseReport {
-    /// The flexion angle ALPHA, in degrees.
+    /// The flexion angle ALPHA, in degrees: the value that reads back (`Angle::from_degrees`)
+    /// as exactly the posture's angle.
     pub flexion_deg: f64,
-    /// The transition angle ALPHA_0, in degrees.
+    /// The transition angle ALPHA_0, in degrees, written the same way.
     pub alpha0_deg: f64,
     /// One entry per IV joint, L1/L2 first.
     pub levels: Vec<LevelReport>,
@@ -86,8 +87,8 @@ impl PoseReport {
             .map(|(a, &p)| (a.name.clone(), xy(p)))
             .collect();
         PoseReport {
-            flexion_deg: posture.flexion().degrees(),
-            alpha0_deg: posture.alpha0().degrees(),
+            flexion_deg: posture.flexion().degrees_for_round_trip(),
+            alpha0_deg: posture.alpha0().degrees_for_round_trip(),
             levels,
             points: NamedPoints(points),
             subject: subject.name().to_owned(),

@@ -1,6 +1,7 @@
 //! The report behind `lumbar pose --format json` and its text table.
 
 use lumbar_anatomy::Level;
+use lumbar_geom::Angle;
 use lumbar_kinematics::{PoseReport, flex};
 use serde_json::Value;
 
@@ -30,8 +31,13 @@ fn json_has_exactly_the_agreed_shape_and_full_precision() {
     let mut keys: Vec<&str> = obj.keys().map(String::as_str).collect();
     keys.sort_unstable();
     assert_eq!(keys, ["alpha0_deg", "flexion_deg", "levels", "points"]);
-    assert_eq!(v["flexion_deg"].as_f64().unwrap(), p.flexion().degrees());
-    assert_eq!(v["alpha0_deg"].as_f64().unwrap(), 46.25);
+    // The two input angles are written as degrees that read back as exactly the same angle.
+    for (key, angle) in [("flexion_deg", p.flexion()), ("alpha0_deg", p.alpha0())] {
+        let written = text.split(&format!("\"{key}\":")).nth(1).unwrap();
+        let written: f64 = written.split([',', '}']).next().unwrap().parse().unwrap();
+        assert_eq!(Angle::from_degrees(written), angle, "{key}");
+        assert!((written - angle.degrees()).abs() < 1e-12);
+    }
 
     let levels = v["levels"].as_array().unwrap();
     assert_eq!(levels.len(), 5);
