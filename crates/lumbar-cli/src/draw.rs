@@ -6,6 +6,8 @@ use std::fmt::Write as _;
 use lumbar_anatomy::{Level, MuscleGroup, Subject};
 use lumbar_geom::{Angle, Point2, Vec2};
 
+use crate::error::CliError;
+
 /// Pixels per inch.
 const SCALE: f64 = 36.0;
 /// Margin around the drawing, in pixels.
@@ -272,4 +274,69 @@ pub(crate) fn subject_svg(subject: &Subject) -> String {
         false,
     );
     scene.render()
+}
+
+/// Horizontal spacing of the images of figure 5.20, in inches.
+const SPACING_IN: f64 = 24.0;
+
+/// Figure 5.20: the subject at flexion 0, 10, ..., 70 degrees, side by side.
+pub(crate) fn motion_svg(subject: &Subject, alpha0: Angle) -> Result<String, CliError> {
+    let mut scene = Scene {
+        title: format!(
+            "Subject `{}` flexing, ALPHA_0 = {} deg: flexion 0, 10, ..., 70 deg (figure 5.20)",
+            subject.name(),
+            (alpha0.degrees() * 1e6).round() / 1e6
+        ),
+        notes: vec![
+            format!("each image shifted {SPACING_IN} in to the right"),
+            "+x posterior, +y superior".into(),
+            "cross: hip joint centre of each image".into(),
+        ],
+        ..Scene::default()
+    };
+    for i in 0..8 {
+        let deg = 10.0 * f64::from(i);
+        let posture = lumbar_kinematics::flex(subject, alpha0, Angle::from_degrees(deg))?;
+        let shift = Vec2::new(SPACING_IN * f64::from(i), 0.0);
+        let joints: Vec<(Level, Point2, Angle)> = Level::ALL
+            .iter()
+            .map(|&l| {
+                (
+                    l,
+                    posture.center_of_rotation(l) + shift,
+                    posture.disc_inclination(l),
+                )
+            })
+            .collect();
+        add_subject(
+            &mut scene,
+            subject,
+            &|k| posture.points()[k] + shift,
+            &joints,
+            false,
+        );
+        let hip = Point2::ORIGIN + shift;
+        scene.line(
+            hip - Vec2::new(0.3, 0.0),
+            hip + Vec2::new(0.3, 0.0),
+            "#000",
+            1.5,
+            false,
+        );
+        scene.line(
+            hip - Vec2::new(0.0, 0.3),
+            hip + Vec2::new(0.0, 0.3),
+            "#000",
+            1.5,
+            false,
+        );
+        scene.line(hip, posture.shoulder() + shift, "#999", 1.0, true);
+        scene.dot(
+            posture.shoulder() + shift,
+            "#000",
+            2.5,
+            Some(format!("{deg:.0} deg")),
+        );
+    }
+    Ok(scene.render())
 }

@@ -26,6 +26,19 @@ pub(crate) enum CliError {
         #[source]
         source: lumbar_anatomy::AnatomyError,
     },
+    /// A QP problem file is invalid.
+    #[error("{path}: {source}")]
+    QpFile {
+        path: PathBuf,
+        #[source]
+        source: lumbar_qp::file::FileError,
+    },
+    /// An argument has the wrong number of values or an invalid value.
+    #[error("argument `{arg}`: {problem}")]
+    Argument { arg: &'static str, problem: String },
+    /// The model could not be run on this input.
+    #[error(transparent)]
+    Model(#[from] lumbar_scenarios::ScenarioError),
 }
 
 impl CliError {
@@ -33,7 +46,19 @@ impl CliError {
     pub(crate) fn exit_code(&self) -> u8 {
         match self {
             CliError::Write { .. } => 1,
-            CliError::Read { .. } | CliError::Subject { .. } => 2,
+            _ => 2,
         }
+    }
+}
+
+impl From<lumbar_kinematics::KinematicsError> for CliError {
+    fn from(e: lumbar_kinematics::KinematicsError) -> Self {
+        CliError::Model(e.into())
+    }
+}
+
+impl From<lumbar_statics::StaticsError> for CliError {
+    fn from(e: lumbar_statics::StaticsError) -> Self {
+        CliError::Model(e.into())
     }
 }

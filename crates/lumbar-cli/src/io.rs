@@ -53,3 +53,11 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     }
     result.map_err(err)
 }
+
+/// Creates a result directory (and its parents).
+pub(crate) fn create_dir(path: &Path) -> Result<(), CliError> {
+    fs::create_dir_all(path).map_err(|source| CliError::Write {
+        path: path.to_owned(),
+        source,
+    })
+}

@@ -7,11 +7,16 @@
 mod draw;
 mod error;
 mod io;
+mod point;
+mod reproduce;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
+use lumbar_anatomy::Subject;
+use lumbar_geom::Angle;
+use lumbar_scenarios::equalise::Equalisation;
 
 use crate::error::CliError;
 
@@ -23,6 +28,19 @@ struct Cli {
     command: Command,
 }
 
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum TableFormat {
+    Text,
+    Csv,
+    Json,
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Validate a subject file and print a summary (bodies, muscles per group, strands per
@@ -31,10 +49,58 @@ enum Command {
         /// The subject file (TOML, schema 1; see docs/subject-format.md).
         file: PathBuf,
     },
-    /// Draw a picture of a subject as SVG.
+    /// Draw a picture as SVG.
     Draw {
         #[command(subcommand)]
         what: DrawCommand,
+    },
+    /// The posture at one flexion angle (appendix A): centres of rotation, disc angles, shear
+    /// and compression directions, every attachment point.
+    Pose {
+        /// The subject file.
+        #[arg(long)]
+        subject: PathBuf,
+        /// ALPHA_0, degrees.
+        #[arg(long = "alpha0-deg", allow_negative_numbers = true)]
+        alpha0_deg: f64,
+        /// The flexion angle ALPHA, degrees.
+        #[arg(long = "flexion-deg", allow_negative_numbers = true)]
+        flexion_deg: f64,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
+    /// One posture and load: the optimal activities (eqs. 7.1-7.5) and everything derived,
+    /// or, with --activity-psi, the system evaluated at given activities.
+    Solve {
+        #[command(flatten)]
+        point: point::PointArgs,
+        /// Evaluate at these activities K1,...,K7 (psi, Table 5.1 order) instead of optimising.
+        #[arg(
+            long = "activity-psi",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
+        activity_psi: Option<Vec<f64>>,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
+    /// The QP of one point in the QP file format (docs/qp-format.md), for other solvers or
+    /// `lumbar qp solve`.
+    ExportQp {
+        #[command(flatten)]
+        point: point::PointArgs,
+    },
+    /// The QP solver on its own.
+    Qp {
+        #[command(subcommand)]
+        what: QpCommand,
+    },
+    /// Reproduce a result of the thesis's chapter 8.
+    Reproduce {
+        #[command(subcommand)]
+        what: ReproduceCommand,
     },
 }
 
@@ -50,6 +116,60 @@ enum DrawCommand {
         #[arg(long)]
         out: PathBuf,
     },
+    /// The eight images of figure 5.20: the subject at flexion 0, 10, ..., 70 degrees.
+    Motion {
+        /// The subject file.
+        #[arg(long)]
+        subject: PathBuf,
+        /// ALPHA_0, degrees.
+        #[arg(long = "alpha0-deg", allow_negative_numbers = true)]
+        alpha0_deg: f64,
+        /// Where to write the SVG.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum QpCommand {
+    /// Solve a QP file (JSON, or TOML by its extension) and print the report.
+    Solve {
+        /// The problem file.
+        file: PathBuf,
+        /// Output format (the report's JSON contract, or a short text).
+        #[arg(long, value_enum, default_value = "json")]
+        format: Format,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum ReproduceCommand {
+    /// Table 8.1: stress-equalised lifts of 0-400 lb on the reference subject.
+    #[command(name = "table-8-1")]
+    Table81 {
+        /// Output format on stdout.
+        #[arg(long, value_enum, default_value = "text")]
+        format: TableFormat,
+        /// Also write table_8_1.json and table_8_1.csv into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The subject (default: the reference subject built into lumbar).
+        #[arg(long)]
+        subject: Option<PathBuf>,
+    },
+}
+
+fn subject_or_reference(path: Option<&Path>) -> Result<Subject, CliError> {
+    match path {
+        Some(p) => io::read_subject(p),
+        None => Ok(Subject::from_toml_str(lumbar_scenarios::REFERENCE_SUBJECT)
+            .unwrap_or_else(|e| unreachable!("the built-in reference subject is valid: {e}"))),
+    }
+}
+
+fn json<T: serde::Serialize>(value: &T) -> String {
+    // Plain data with string keys and finite numbers serialises.
+    serde_json::to_string_pretty(value).unwrap_or_else(|e| unreachable!("serialisable: {e}"))
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -58,17 +178,114 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let subject = io::read_subject(&file)?;
             println!("{}: ok", file.display());
             println!("{}", subject.summary());
-            Ok(())
         }
-        Command::Draw {
-            what: DrawCommand::Subject { subject, out },
+        Command::Draw { what } => match what {
+            DrawCommand::Subject { subject, out } => {
+                let s = io::read_subject(&subject)?;
+                io::write_atomic(&out, draw::subject_svg(&s).as_bytes())?;
+                println!("wrote {}", out.display());
+            }
+            DrawCommand::Motion {
+                subject,
+                alpha0_deg,
+                out,
+            } => {
+                let s = io::read_subject(&subject)?;
+                let svg = draw::motion_svg(&s, Angle::from_degrees(alpha0_deg))?;
+                io::write_atomic(&out, svg.as_bytes())?;
+                println!("wrote {}", out.display());
+            }
+        },
+        Command::Pose {
+            subject,
+            alpha0_deg,
+            flexion_deg,
+            format,
         } => {
             let s = io::read_subject(&subject)?;
-            io::write_atomic(&out, draw::subject_svg(&s).as_bytes())?;
-            println!("wrote {}", out.display());
-            Ok(())
+            let posture = lumbar_kinematics::flex(
+                &s,
+                Angle::from_degrees(alpha0_deg),
+                Angle::from_degrees(flexion_deg),
+            )?;
+            let report = lumbar_kinematics::PoseReport::new(&s, &posture);
+            match format {
+                Format::Json => println!("{}", json(&report)),
+                Format::Text => println!("{report}"),
+            }
+        }
+        Command::Solve {
+            point,
+            activity_psi,
+            format,
+        } => {
+            let s = io::read_subject(&point.subject)?;
+            let report = point::solve(&point, &s, activity_psi.as_deref())?;
+            match format {
+                Format::Json => println!("{}", json(&report)),
+                Format::Text => println!("{report}"),
+            }
+        }
+        Command::ExportQp { point } => {
+            let s = io::read_subject(&point.subject)?;
+            println!("{}", point::export_qp(&point, &s)?);
+        }
+        Command::Qp {
+            what: QpCommand::Solve { file, format },
+        } => {
+            let text = io::read_text(&file)?;
+            let file_format = if file.extension().is_some_and(|e| e == "toml") {
+                lumbar_qp::file::Format::Toml
+            } else {
+                lumbar_qp::file::Format::Json
+            };
+            let report = lumbar_qp::file::solve_report(&text, file_format).map_err(|source| {
+                CliError::QpFile {
+                    path: file.clone(),
+                    source,
+                }
+            })?;
+            match format {
+                Format::Json => println!(
+                    "{}",
+                    report.to_json_string().map_err(|source| CliError::QpFile {
+                        path: file.clone(),
+                        source
+                    })?
+                ),
+                Format::Text => println!(
+                    "{:?}: objective {:?}, {} iterations, x = {:?}",
+                    report.status, report.objective, report.iterations, report.x
+                ),
+            }
+        }
+        Command::Reproduce {
+            what:
+                ReproduceCommand::Table81 {
+                    format,
+                    out,
+                    subject,
+                },
+        } => {
+            let s = subject_or_reference(subject.as_deref())?;
+            let table = lumbar_scenarios::table_8_1::run(&s, &Equalisation::default())?;
+            match format {
+                TableFormat::Text => print!("{}", reproduce::table_text(&table)),
+                TableFormat::Csv => print!("{}", reproduce::table_csv(&table)),
+                TableFormat::Json => println!("{}", json(&table)),
+            }
+            if let Some(dir) = out {
+                io::create_dir(&dir)?;
+                io::write_atomic(&dir.join("table_8_1.json"), json(&table).as_bytes())?;
+                io::write_atomic(
+                    &dir.join("table_8_1.csv"),
+                    reproduce::table_csv(&table).as_bytes(),
+                )?;
+                eprintln!("wrote {}/table_8_1.json and table_8_1.csv", dir.display());
+            }
         }
     }
+    Ok(())
 }
 
 fn main() -> ExitCode {

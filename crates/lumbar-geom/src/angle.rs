@@ -31,9 +31,14 @@ impl Angle {
 
     /// The angle in degrees, chosen so that [`Angle::from_degrees`] gives back exactly this
     /// angle wherever such a value lies within a few ulps of [`Angle::degrees`] (for writing
-    /// files that read back unchanged).
+    /// files that read back unchanged). A value with at most nine decimals is preferred, so an
+    /// angle read as `29` is written as `29`, not `29.000000000000004`.
     pub fn degrees_for_round_trip(self) -> f64 {
         let d = self.degrees();
+        let short = (d * 1e9).round() / 1e9;
+        if Angle::from_degrees(short) == self {
+            return short;
+        }
         let (mut up, mut down) = (d, d);
         for _ in 0..16 {
             if Angle::from_degrees(up) == self {
@@ -112,6 +117,12 @@ mod tests {
             let a = Angle::from_degrees(deg);
             prop_assert_eq!(Angle::from_degrees(a.degrees_for_round_trip()), a);
         }
+    }
+
+    #[test]
+    fn short_degrees_are_preferred() {
+        assert_eq!(Angle::from_degrees(29.0).degrees_for_round_trip(), 29.0);
+        assert_eq!(Angle::from_degrees(46.25).degrees_for_round_trip(), 46.25);
     }
 
     #[test]

@@ -3,6 +3,7 @@
 
 mod check;
 mod draw;
+mod model;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

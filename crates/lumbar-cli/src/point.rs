@@ -1,0 +1,221 @@
+//! `lumbar solve` and `lumbar export-qp`: one posture, evaluated at given activities or
+//! optimised.
+
+use lumbar_anatomy::{Level, MuscleGroup, PerGroup, PerLevel, Subject};
+use lumbar_geom::{Angle, Pounds};
+use lumbar_scenarios::response::{PointFields, PreparedPosture, Responder, describe};
+use lumbar_statics::Weights;
+use serde::Serialize;
+
+use crate::error::CliError;
+
+/// The arguments shared by `solve` and `export-qp`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct PointArgs {
+    /// The subject file.
+    #[arg(long)]
+    pub(crate) subject: std::path::PathBuf,
+    /// The load held in the hands, lb.
+    #[arg(long = "load-lb")]
+    pub(crate) load_lb: f64,
+    /// The flexion angle ALPHA (hip-shoulder line from the vertical), degrees.
+    #[arg(long = "flexion-deg", allow_negative_numbers = true)]
+    pub(crate) flexion_deg: f64,
+    /// ALPHA_0, where spine flexion ends and hip flexion begins, degrees.
+    #[arg(long = "alpha0-deg", allow_negative_numbers = true)]
+    pub(crate) alpha0_deg: f64,
+    /// The weights P1,P2,P3,P4,P5 of eq. 7.1.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub(crate) weights: Vec<f64>,
+    /// An upper limit on the net ligament tension, T_LIM, lb (eq. 7.5).
+    #[arg(long = "t-lim-lb")]
+    pub(crate) t_lim_lb: Option<f64>,
+    /// The centers of reaction f1,...,f5 as fractions of the disc depth from the disc centre,
+    /// positive anterior, L1/L2 first (default: 0 at every level, the disc centres).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub(crate) reaction: Option<Vec<f64>>,
+}
+
+fn exactly<const N: usize>(
+    arg: &'static str,
+    values: &[f64],
+    what: &str,
+) -> Result<[f64; N], CliError> {
+    values.try_into().map_err(|_| CliError::Argument {
+        arg,
+        problem: format!(
+            "expected {N} comma-separated numbers ({what}), got {}",
+            values.len()
+        ),
+    })
+}
+
+pub(crate) struct Point {
+    pub(crate) prepared: PreparedPosture,
+    pub(crate) fractions: PerLevel<f64>,
+    pub(crate) load: Pounds,
+    pub(crate) weights: Weights,
+    pub(crate) t_lim: Option<Pounds>,
+}
+
+impl PointArgs {
+    pub(crate) fn prepare(&self, subject: &Subject) -> Result<Point, CliError> {
+        let w = exactly::<5>("--weights", &self.weights, "P1,P2,P3,P4,P5")?;
+        let fractions = match &self.reaction {
+            Some(v) => PerLevel(exactly::<5>(
+                "--reaction",
+                v,
+                "one fraction per level, L1/L2 first",
+            )?),
+            None => PerLevel([0.0; 5]),
+        };
+        let prepared = PreparedPosture::new(
+            subject,
+            Angle::from_degrees(self.alpha0_deg),
+            Angle::from_degrees(self.flexion_deg),
+        )?;
+        // Check the fractions and the load now, so the error names them.
+        prepared.system(&fractions, Pounds(self.load_lb))?;
+        Ok(Point {
+            prepared,
+            fractions,
+            load: Pounds(self.load_lb),
+            weights: Weights::new(w)?,
+            t_lim: self.t_lim_lb.map(Pounds),
+        })
+    }
+}
+
+/// The JSON of `lumbar solve`: the point fields of Table 8.1's output plus the solve.
+#[derive(Debug, Serialize)]
+pub(crate) struct SolveReport {
+    pub(crate) status: &'static str,
+    pub(crate) flexion_deg: f64,
+    pub(crate) alpha0_deg: f64,
+    pub(crate) load_lb: f64,
+    #[serde(flatten)]
+    pub(crate) fields: PointFields,
+    pub(crate) objective: f64,
+    pub(crate) iterations: usize,
+    pub(crate) active_constraints: Vec<String>,
+    pub(crate) multipliers: Vec<f64>,
+}
+
+pub(crate) fn solve(
+    args: &PointArgs,
+    subject: &Subject,
+    activity: Option<&[f64]>,
+) -> Result<SolveReport, CliError> {
+    let p = args.prepare(subject)?;
+    let system = p.prepared.system(&p.fractions, p.load)?;
+    let (status, evaluation, objective, iterations, active, multipliers) = match activity {
+        Some(k) => {
+            let k = PerGroup(exactly::<7>(
+                "--activity-psi",
+                k,
+                "one activity per group, Table 5.1 order",
+            )?);
+            if let Some(g) = MuscleGroup::ALL.into_iter().find(|&g| !k[g].is_finite()) {
+                return Err(CliError::Argument {
+                    arg: "--activity-psi",
+                    problem: format!("the activity of {g} is {}, it must be finite", k[g]),
+                });
+            }
+            let objective = system.objective_terms(&p.weights, &k);
+            (
+                "evaluated",
+                system.evaluate(&k),
+                objective,
+                0,
+                Vec::new(),
+                Vec::new(),
+            )
+        }
+        None => {
+            let r = Responder::new().solve(&system, &p.fractions, &p.weights, p.t_lim)?;
+            let active = r.active.iter().map(|&k| describe(k)).collect();
+            (
+                "optimal",
+                r.evaluation,
+                r.objective,
+                r.iterations,
+                active,
+                r.multipliers,
+            )
+        }
+    };
+    Ok(SolveReport {
+        status,
+        flexion_deg: args.flexion_deg,
+        alpha0_deg: args.alpha0_deg,
+        load_lb: args.load_lb,
+        fields: PointFields::new(&p.fractions, &evaluation),
+        objective,
+        iterations,
+        active_constraints: active,
+        multipliers,
+    })
+}
+
+impl std::fmt::Display for SolveReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "{} at flexion {} deg, ALPHA_0 {} deg, load {} lb; objective {:.4}, {} QP iterations",
+            self.status,
+            self.flexion_deg,
+            self.alpha0_deg,
+            self.load_lb,
+            self.objective,
+            self.iterations
+        )?;
+        writeln!(f, "activity (psi):")?;
+        for g in MuscleGroup::ALL {
+            writeln!(
+                f,
+                "  {} {:<19} {:>9.3}",
+                g.thesis_number(),
+                g.name(),
+                self.fields.activity_psi[g.index()]
+            )?;
+        }
+        writeln!(
+            f,
+            "level   fraction  shear_lb  compression_lb  ligament_lb  muscle_inlb  ligament_inlb  external_inlb"
+        )?;
+        for l in Level::ALL {
+            let i = l.index();
+            writeln!(
+                f,
+                "{:<7} {:>8.3} {:>9.1} {:>15.1} {:>12.1} {:>12.1} {:>14.1} {:>14.1}",
+                l.name(),
+                self.fields.reaction_fraction[i],
+                self.fields.shear_lb[i],
+                self.fields.compression_lb[i],
+                self.fields.net_ligament_tension_lb[i],
+                self.fields.muscle_moment_inlb[i],
+                self.fields.ligament_moment_inlb[i],
+                self.fields.external_moment_inlb[i]
+            )?;
+        }
+        if self.active_constraints.is_empty() {
+            write!(f, "active constraints: none")
+        } else {
+            write!(
+                f,
+                "active constraints: {}",
+                self.active_constraints.join("; ")
+            )
+        }
+    }
+}
+
+pub(crate) fn export_qp(args: &PointArgs, subject: &Subject) -> Result<String, CliError> {
+    let p = args.prepare(subject)?;
+    let system = p.prepared.system(&p.fractions, p.load)?;
+    let (problem, _) = Responder::problem(&system, &p.weights, p.t_lim)?;
+    lumbar_qp::file::problem_to_json(&problem).map_err(|e| CliError::Argument {
+        arg: "export-qp",
+        problem: e.to_string(),
+    })
+}

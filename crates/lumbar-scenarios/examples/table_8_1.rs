@@ -1,0 +1,43 @@
+//! Reproduces Table 8.1 on the reference subject and prints it beside the thesis's.
+#![allow(clippy::unwrap_used, clippy::print_stdout)]
+
+use lumbar_anatomy::Subject;
+use lumbar_scenarios::{REFERENCE_SUBJECT, equalise::Equalisation, table_8_1};
+
+fn main() {
+    let subject = Subject::from_toml_str(REFERENCE_SUBJECT).unwrap();
+    let t0 = std::time::Instant::now();
+    let table = table_8_1::run(&subject, &Equalisation::default()).unwrap();
+    let dt = t0.elapsed();
+    for r in &table.rows {
+        println!(
+            "{:>5} lb a0 {:>5}: C5 {:>7.0} ({:>5.0})  L5 {:>7.0} ({:>5.0})  M5 {:>7.0} ({:>5.0})  act {:>6.1} ({:>5.1})  eq {}",
+            r.weight_lb,
+            r.alpha0_deg,
+            r.results.c5_lb,
+            r.thesis.c5_lb,
+            r.results.l5_inlb,
+            r.thesis.l5_inlb,
+            r.results.m5_inlb,
+            r.thesis.m5_inlb,
+            r.results.max_activity_psi,
+            r.thesis.max_activity_psi,
+            r.all_equalised
+        );
+        for p in &r.points {
+            println!(
+                "    {:>4} eq {} f1 {:+.3} spread {:.4} K {:?} C {:?} LM5 {:.0} RM5 {:.0} solves {}",
+                p.flexion_deg,
+                p.equalised,
+                p.fields.reaction_fraction[0],
+                p.spread,
+                p.fields.activity_psi.map(|k| (k * 10.0).round() / 10.0),
+                p.fields.compression_lb.map(|c| c.round()),
+                p.fields.ligament_moment_inlb[4],
+                p.fields.muscle_moment_inlb[4],
+                p.qp_solves
+            );
+        }
+    }
+    println!("{dt:?}");
+}

@@ -1,0 +1,210 @@
+//! The compression equalisation of section 8.5: the center of reaction of L5/S1 fixed at +0.4,
+//! that of L1/L2 found so that the compression spread C5/C1 - 1 is 20% +/- 0.05%, L2/L3 to
+//! L4/L5 interpolated linearly between them.
+//!
+//! The L1/L2 center is found by a bracketing root finder on g(x) = C5/C1 - 1 - 0.2: a scan of
+//! the allowed range for sign changes, then the Illinois variant of regula falsi inside the
+//! bracket nearest the disc centre, every QP warm-started from the previous one. g is
+//! continuous where the optimal active set does not change and may jump where it does; a
+//! bracket whose root does not reach the tolerance is rejected and the next one tried. If no
+//! center gives the spread, the point is reported as not equalised.
+
+use lumbar_anatomy::{Level, PerLevel};
+use lumbar_geom::Pounds;
+use lumbar_statics::Weights;
+
+use crate::error::ScenarioError;
+use crate::response::{PreparedPosture, Responder, Response};
+
+/// The protocol's numbers (section 8.5 and the search bracket).
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Equalisation {
+    /// The compression spread sought, C5/C1 - 1 (0.20: L5's centrum area is 1.2 times L1's).
+    pub spread: f64,
+    /// The tolerance on the spread (0.0005: "20% +/- .05%").
+    pub tolerance: f64,
+    /// The fixed center of reaction of L5/S1, fraction of the disc depth (+0.4).
+    pub l5_fraction: f64,
+    /// The search range for the L1/L2 center: [-bracket, +bracket] (at most the subject's
+    /// reaction-fraction limit).
+    pub bracket: f64,
+    /// The thesis's range for a center of reaction, |fraction| <= 0.4 (ch. 6.2).
+    pub thesis_range: f64,
+    /// Scan points across the bracket before the root finder starts.
+    pub scan_points: usize,
+}
+
+impl Default for Equalisation {
+    fn default() -> Self {
+        Equalisation {
+            spread: 0.20,
+            tolerance: 0.0005,
+            l5_fraction: 0.4,
+            bracket: 1.5,
+            thesis_range: 0.4,
+            scan_points: 13,
+        }
+    }
+}
+
+/// The fractions at every level for an L1/L2 fraction `x`: linear from `x` at L1/L2 to the
+/// L5/S1 fraction.
+pub fn fractions(x: f64, l5: f64) -> PerLevel<f64> {
+    PerLevel::from_fn(|l: Level| x + (l5 - x) * (l.index() as f64 / 4.0))
+}
+
+/// An equalised (or not) point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EqualisedPoint {
+    /// Whether the spread is within tolerance.
+    pub equalised: bool,
+    /// The spread reached, C5/C1 - 1.
+    pub spread: f64,
+    /// Whether the L1/L2 center lies within the thesis's +/-0.4.
+    pub within_thesis_range: bool,
+    /// The response at the chosen centers (for a point that is not equalised: at the L1/L2
+    /// center of the scan whose spread came closest, flagged by `equalised = false`).
+    pub response: Response,
+    /// QP solves spent on this point.
+    pub qp_solves: usize,
+}
+
+fn spread_of(r: &Response) -> f64 {
+    let c = &r.evaluation.compression_lb;
+    let c1 = c[Level::L1];
+    if c1 > 0.0 {
+        c[Level::L5] / c1 - 1.0
+    } else {
+        f64::NAN
+    }
+}
+
+/// Applies the protocol at one posture and load.
+pub fn equalise(
+    responder: &mut Responder,
+    prepared: &PreparedPosture,
+    load: Pounds,
+    weights: &Weights,
+    t_lim: Option<Pounds>,
+    protocol: &Equalisation,
+) -> Result<EqualisedPoint, ScenarioError> {
+    let start = responder.solves();
+    let limit = prepared.posture.reaction_fraction_limit();
+    let bracket = protocol.bracket.min(limit);
+    let target = protocol.spread;
+    let mut eval = |x: f64| -> Result<Option<(f64, Response)>, ScenarioError> {
+        match responder.respond(
+            prepared,
+            &fractions(x, protocol.l5_fraction),
+            load,
+            weights,
+            t_lim,
+        ) {
+            Ok(r) => {
+                let g = spread_of(&r) - target;
+                Ok(g.is_finite().then_some((g, r)))
+            }
+            // A center on a ligament line has no answer; the scan steps over it.
+            Err(ScenarioError::Statics(_)) => Ok(None),
+            Err(e) => Err(e),
+        }
+    };
+
+    let n = protocol.scan_points.max(2);
+    let xs: Vec<f64> = (0..n)
+        .map(|i| -bracket + 2.0 * bracket * i as f64 / (n - 1) as f64)
+        .collect();
+    let mut scan: Vec<(f64, Option<(f64, Response)>)> = Vec::with_capacity(n);
+    for &x in &xs {
+        scan.push((x, eval(x)?));
+    }
+    // Brackets: neighbouring scan points with g of opposite signs, nearest the centre first.
+    let mut brackets: Vec<(usize, usize)> = (0..n - 1)
+        .filter(|&i| match (&scan[i].1, &scan[i + 1].1) {
+            (Some((a, _)), Some((b, _))) => a.signum() != b.signum() || *a == 0.0 || *b == 0.0,
+            _ => false,
+        })
+        .map(|i| (i, i + 1))
+        .collect();
+    brackets.sort_by(|a, b| {
+        let mid = |(i, j): (usize, usize)| (0.5 * (xs[i] + xs[j])).abs();
+        mid(*a).total_cmp(&mid(*b))
+    });
+
+    for (i, j) in brackets {
+        let (mut a, mut b) = (xs[i], xs[j]);
+        let (mut ga, mut gb) = (
+            scan[i].1.as_ref().map(|v| v.0).unwrap_or(f64::NAN),
+            scan[j].1.as_ref().map(|v| v.0).unwrap_or(f64::NAN),
+        );
+        let mut best: Option<(f64, f64, Response)> = None;
+        let mut side = 0i8;
+        for _ in 0..60 {
+            // Illinois: regula falsi that halves the stale end's weight.
+            let x = if ga != gb {
+                b - gb * (b - a) / (gb - ga)
+            } else {
+                0.5 * (a + b)
+            };
+            let x = if x > a.min(b) && x < a.max(b) {
+                x
+            } else {
+                0.5 * (a + b)
+            };
+            let Some((g, r)) = eval(x)? else { break };
+            if best.as_ref().is_none_or(|(_, bg, _)| g.abs() < bg.abs()) {
+                best = Some((x, g, r));
+            }
+            if g.abs() <= protocol.tolerance * 1e-3 || (b - a).abs() < 1e-12 {
+                break;
+            }
+            if g.signum() == gb.signum() {
+                b = x;
+                gb = g;
+                if side == 1 {
+                    ga *= 0.5;
+                }
+                side = 1;
+            } else {
+                a = x;
+                ga = g;
+                if side == -1 {
+                    gb *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        if let Some((x, g, r)) = best
+            && g.abs() <= protocol.tolerance
+        {
+            return Ok(EqualisedPoint {
+                equalised: true,
+                spread: g + target,
+                within_thesis_range: x.abs() <= protocol.thesis_range,
+                response: r,
+                qp_solves: responder.solves() - start,
+            });
+        }
+    }
+
+    // Not equalised: report the scan point that came closest, flagged.
+    let closest = scan
+        .into_iter()
+        .filter_map(|(x, v)| v.map(|(g, r)| (x, g, r)))
+        .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+    match closest {
+        Some((x, g, r)) => Ok(EqualisedPoint {
+            equalised: false,
+            spread: g + target,
+            within_thesis_range: x.abs() <= protocol.thesis_range,
+            response: r,
+            qp_solves: responder.solves() - start,
+        }),
+        None => Err(ScenarioError::Solver {
+            reason:
+                "no center of reaction in the search bracket gives a positive L1/L2 compression"
+                    .into(),
+        }),
+    }
+}

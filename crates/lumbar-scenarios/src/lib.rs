@@ -1,0 +1,23 @@
+//! The layer users come for: the closed loop of chapter 7 (the response problem, eqs.
+//! 7.1-7.5) and the thesis's chapter 8 results (Table 8.1, figures 8.4-8.6), for the reference
+//! subject or any other.
+//!
+//! Takes a [`Subject`](lumbar_anatomy::Subject), a load, flexion angles, ALPHA_0, weights
+//! P1..P5, an optional ligament limit T_LIM and centers of reaction (or the Table 8.1
+//! equalisation protocol). Gives the optimal group activities and every derived quantity per
+//! level. Units: lb, in, psi, in·lb, degrees at I/O.
+
+#![warn(clippy::disallowed_methods)]
+
+pub mod equalise;
+mod error;
+pub mod response;
+pub mod table_8_1;
+
+pub use error::ScenarioError;
+
+/// The reference subject, `fixtures/subjects/reference.toml`, built into the library.
+pub const REFERENCE_SUBJECT: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../fixtures/subjects/reference.toml"
+));

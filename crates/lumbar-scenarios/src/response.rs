@@ -1,0 +1,282 @@
+//! The response problem of chapter 7: for a posture, a load, weights P1..P5, an optional T_LIM
+//! and the centers of reaction, the muscle-group activities that minimise eq. 7.1 under
+//! 7.3-7.5, and every derived quantity. This module is the only place where a
+//! `PerGroup` of activities meets a QP vector.
+
+use lumbar_anatomy::{Level, MuscleGroup, PerGroup, PerLevel, Subject};
+use lumbar_geom::{Angle, Point2, Pounds};
+use lumbar_kinematics::{Posture, flex};
+use lumbar_qp::faer::{Col, Mat};
+use lumbar_qp::{ActiveSetSolver, ConstraintId, Problem, Settings, Status};
+use lumbar_statics::{
+    Constraint, ConstraintKind, Evaluation, PlacedSpine, PostureTerms, SystemMatrices, Weights,
+};
+use serde::Serialize;
+
+use crate::error::ScenarioError;
+
+/// A posture ready for statics: the kinematics posture and its posture-only terms.
+#[derive(Clone, Debug)]
+pub struct PreparedPosture {
+    /// The posture.
+    pub posture: Posture,
+    /// Its statics terms (forces and moments about the origin).
+    pub terms: PostureTerms,
+}
+
+impl PreparedPosture {
+    /// Flexes the subject and assembles the posture's statics terms.
+    pub fn new(subject: &Subject, alpha0: Angle, flexion: Angle) -> Result<Self, ScenarioError> {
+        let posture = flex(subject, alpha0, flexion)?;
+        let placed = PlacedSpine {
+            subject,
+            points: posture.points(),
+            shear_unit: PerLevel::from_fn(|l| posture.shear_unit(l)),
+            compression_unit: PerLevel::from_fn(|l| posture.compression_unit(l)),
+            shoulder: posture.shoulder(),
+        };
+        let terms = PostureTerms::new(&placed)?;
+        Ok(PreparedPosture { posture, terms })
+    }
+
+    /// The centers of reaction at these fractions of the disc depth (positive anterior).
+    pub fn centers_of_reaction(
+        &self,
+        fractions: &PerLevel<f64>,
+    ) -> Result<PerLevel<Point2>, ScenarioError> {
+        let mut out = PerLevel([Point2::ORIGIN; 5]);
+        for l in Level::ALL {
+            out[l] = self.posture.center_of_reaction(l, fractions[l])?;
+        }
+        Ok(out)
+    }
+
+    /// The system matrices at these fractions and this load.
+    pub fn system(
+        &self,
+        fractions: &PerLevel<f64>,
+        load: Pounds,
+    ) -> Result<SystemMatrices, ScenarioError> {
+        Ok(self
+            .terms
+            .system(&self.centers_of_reaction(fractions)?, load)?)
+    }
+}
+
+/// The optimal response at one point: the activities and everything derived from them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Response {
+    /// The centers of reaction used, as fractions of the disc depth, L1/L2 first.
+    pub reaction_fraction: PerLevel<f64>,
+    /// Every derived quantity at the optimal activities.
+    pub evaluation: Evaluation,
+    /// The objective of eq. 7.1 at the optimum.
+    pub objective: f64,
+    /// QP iterations.
+    pub iterations: usize,
+    /// The constraints active at the optimum.
+    pub active: Vec<ConstraintKind>,
+    /// Their Kuhn-Tucker multipliers, in the same order.
+    pub multipliers: Vec<f64>,
+}
+
+/// The output fields of one point, as the JSON contracts of `lumbar solve` and
+/// `lumbar reproduce` name them. Arrays per level are L1/L2 first; activities in Table 5.1 order.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PointFields {
+    /// Centers of reaction, fraction of the disc depth from the disc centre, positive anterior.
+    pub reaction_fraction: [f64; 5],
+    /// Group activities K, psi.
+    pub activity_psi: [f64; 7],
+    /// Shear, lb, positive anterior.
+    pub shear_lb: [f64; 5],
+    /// Compression, lb, positive towards the joint below.
+    pub compression_lb: [f64; 5],
+    /// Net ligament tension, lb.
+    pub net_ligament_tension_lb: [f64; 5],
+    /// Tension of the five midline-ligament strands, lb (strand k new at level k).
+    pub ligament_strand_tension_lb: [f64; 5],
+    /// Muscle moment, in·lb, counter-clockwise positive (extension is negative).
+    pub muscle_moment_inlb: [f64; 5],
+    /// Ligament moment, in·lb.
+    pub ligament_moment_inlb: [f64; 5],
+    /// External moment (body weight and load), in·lb.
+    pub external_moment_inlb: [f64; 5],
+}
+
+impl PointFields {
+    /// The fields of an evaluation at these fractions.
+    pub fn new(reaction_fraction: &PerLevel<f64>, e: &Evaluation) -> Self {
+        PointFields {
+            reaction_fraction: reaction_fraction.0,
+            activity_psi: e.activity_psi.0,
+            shear_lb: e.shear_lb.0,
+            compression_lb: e.compression_lb.0,
+            net_ligament_tension_lb: e.net_ligament_tension_lb.0,
+            ligament_strand_tension_lb: e.ligament_strand_tension_lb.0,
+            muscle_moment_inlb: e.muscle_moment_inlb.0,
+            ligament_moment_inlb: e.ligament_moment_inlb.0,
+            external_moment_inlb: e.external_moment_inlb.0,
+        }
+    }
+}
+
+/// Names a constraint for people: `activity >= 0: psoas`, `tension >= 0 at L3/L4`,
+/// `tension <= T_LIM at L5/S1`.
+pub fn describe(kind: ConstraintKind) -> String {
+    match kind {
+        ConstraintKind::ActivityNonNegative { group } => format!("activity >= 0: {group}"),
+        ConstraintKind::TensionNonNegative { level } => format!("ligament tension >= 0 at {level}"),
+        ConstraintKind::TensionLimit { level } => format!("ligament tension <= T_LIM at {level}"),
+    }
+}
+
+/// Solves response problems, reusing its QP workspace and warm-starting each solve from the
+/// previous working set (a sweep over angles or a root-finding loop is a sequence of nearby
+/// problems).
+#[derive(Debug)]
+pub struct Responder {
+    qp: ActiveSetSolver,
+    working_set: Vec<ConstraintId>,
+    solves: usize,
+}
+
+impl Default for Responder {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Responder {
+    /// A responder with the QP's default settings.
+    pub fn new() -> Self {
+        Responder {
+            qp: ActiveSetSolver::new(Settings::default())
+                .unwrap_or_else(|_| unreachable!("the default settings validate")),
+            working_set: Vec::new(),
+            solves: 0,
+        }
+    }
+
+    /// QP solves so far.
+    pub fn solves(&self) -> usize {
+        self.solves
+    }
+
+    /// Forgets the warm start.
+    pub fn reset(&mut self) {
+        self.working_set.clear();
+    }
+
+    /// The QP of eqs. 7.2-7.5 for this system, in the QP crate's form: K >= 0 as lower bounds,
+    /// the tension rows as inequalities.
+    pub fn problem(
+        system: &SystemMatrices,
+        weights: &Weights,
+        t_lim: Option<Pounds>,
+    ) -> Result<(Problem, Vec<Constraint>), ScenarioError> {
+        let objective = system.objective(weights);
+        let rows = system.constraints(t_lim)?;
+        let tension_rows: Vec<&Constraint> = rows
+            .iter()
+            .filter(|c| !matches!(c.kind, ConstraintKind::ActivityNonNegative { .. }))
+            .collect();
+        let hessian = Mat::from_fn(7, 7, |i, j| objective.hessian[i][j]);
+        let linear = Col::from_fn(7, |i| objective.linear[i]);
+        let matrix = Mat::from_fn(tension_rows.len(), 7, |r, j| tension_rows[r].row[j]);
+        let lower = Col::from_fn(tension_rows.len(), |r| tension_rows[r].lower);
+        let solver_error = |e: lumbar_qp::QpError| ScenarioError::Solver {
+            reason: e.to_string(),
+        };
+        let problem = Problem::new(hessian.as_ref(), linear.as_ref())
+            .and_then(|p| p.with_constant(objective.constant))
+            .and_then(|p| p.with_bounds(&[0.0; 7], &[f64::INFINITY; 7]))
+            .and_then(|p| p.with_inequalities(matrix.as_ref(), lower.as_ref()))
+            .map_err(solver_error)?;
+        Ok((problem, rows))
+    }
+
+    /// The optimal activities for this system (eqs. 7.1-7.5); `reaction_fraction` is the
+    /// fractions the system's centers of reaction were placed at, carried into the response.
+    pub fn solve(
+        &mut self,
+        system: &SystemMatrices,
+        reaction_fraction: &PerLevel<f64>,
+        weights: &Weights,
+        t_lim: Option<Pounds>,
+    ) -> Result<Response, ScenarioError> {
+        let (problem, rows) = Self::problem(system, weights, t_lim)?;
+        self.working_set.retain(|&id| problem.has_constraint(id));
+        let warm = std::mem::take(&mut self.working_set);
+        self.solves += 1;
+        let status = self
+            .qp
+            .solve_from(&problem, &warm)
+            .map_err(|e| ScenarioError::Solver {
+                reason: e.to_string(),
+            })?;
+        // Row r of the statics list: the 7 activity rows first, then the tension rows.
+        let kind_of = |id: ConstraintId| match id {
+            ConstraintId::Lower(j) => Some(rows[j].kind),
+            ConstraintId::Inequality(r) => Some(rows[7 + r].kind),
+            _ => None,
+        };
+        match status {
+            Status::Optimal => {}
+            Status::Infeasible { violation } => {
+                let names: Vec<String> = self
+                    .qp
+                    .conflicting()
+                    .iter()
+                    .filter_map(|&id| kind_of(id))
+                    .map(describe)
+                    .collect();
+                return Err(ScenarioError::Infeasible {
+                    conflict: format!(
+                        "these cannot hold together: {} (least violation {violation:.3} lb)",
+                        names.join("; ")
+                    ),
+                });
+            }
+            other => {
+                return Err(ScenarioError::Solver {
+                    reason: format!("{other:?}"),
+                });
+            }
+        }
+        self.working_set.extend_from_slice(self.qp.working_set());
+        let x = self.qp.x();
+        // Clamp rounding below zero: K >= 0 holds to the solver's tolerance.
+        let k = PerGroup::from_fn(|g: MuscleGroup| x[g.index()].max(0.0));
+        let mult = self.qp.multipliers().to_owned();
+        let mut active = Vec::new();
+        let mut multipliers = Vec::new();
+        for &id in self.qp.working_set() {
+            if let Some(kind) = kind_of(id) {
+                active.push(kind);
+                multipliers.push(mult.get(id).unwrap_or(0.0));
+            }
+        }
+        Ok(Response {
+            reaction_fraction: *reaction_fraction,
+            evaluation: system.evaluate(&k),
+            objective: self.qp.objective(),
+            iterations: self.qp.iterations(),
+            active,
+            multipliers,
+        })
+    }
+
+    /// Flexes, assembles and solves one point with the given centers of reaction.
+    pub fn respond(
+        &mut self,
+        prepared: &PreparedPosture,
+        fractions: &PerLevel<f64>,
+        load: Pounds,
+        weights: &Weights,
+        t_lim: Option<Pounds>,
+    ) -> Result<Response, ScenarioError> {
+        let system = prepared.system(fractions, load)?;
+        self.solve(&system, fractions, weights, t_lim)
+    }
+}
