@@ -31,7 +31,7 @@ mod ids;
 mod subject;
 
 pub use error::AnatomyError;
-pub use file::SCHEMA;
+pub use file::{SCHEMA, SubjectDraft};
 pub use ids::{
     Body, Level, LevelSet, MuscleGroup, MuscleId, PerGroup, PerLevel, PointId, StrandId, crosses,
 };
