@@ -54,7 +54,9 @@ pub(crate) fn givens(a: f64, b: f64) -> (f64, f64, f64) {
     if b == 0.0 {
         return (1.0, 0.0, a);
     }
-    let r = a.hypot(b);
+    // sqrt(a^2 + b^2) rather than libm's hypot, which took 6% of a solve: the entries here
+    // (rotated normals and gradients of a problem that passed validation) are far from overflow.
+    let r = (a * a + b * b).sqrt();
     (a / r, b / r, r)
 }
 

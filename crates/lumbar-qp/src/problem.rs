@@ -1,6 +1,6 @@
 //! The domain problem: validated, owned, in the solver's own sign convention.
 
-use faer::{ColRef, Mat, MatRef};
+use faer::{ColRef, MatRef};
 
 use crate::error::QpError;
 
@@ -47,18 +47,20 @@ impl std::fmt::Display for ConstraintId {
 /// consistent, `G` symmetric. Whether `G` is positive definite is found by the solver's
 /// Cholesky factorisation and reported as an outcome, not as an error.
 ///
-/// Constraint rows are stored transposed (one contiguous faer column per row), so the solver's
-/// inner loops read each normal `a_i` as a slice.
+/// Storage is column-major and contiguous (no padding), exposed as faer views: `G` by columns,
+/// and the constraint rows transposed (one contiguous column per row), so the solver's inner
+/// loops read each normal `a_i` and each column of `G` as a plain slice.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
-    pub(crate) hessian: Mat<f64>,
+    /// `n x n`, column-major.
+    pub(crate) hessian: Vec<f64>,
     pub(crate) linear: Vec<f64>,
     pub(crate) constant: f64,
-    /// `n x m_E`: column `i` is the normal of equality row `i`.
-    pub(crate) eq_normals: Mat<f64>,
+    /// `n x m_E`, column-major: column `i` is the normal of equality row `i`.
+    pub(crate) eq_normals: Vec<f64>,
     pub(crate) eq_rhs: Vec<f64>,
-    /// `n x m_I`: column `i` is the normal of inequality row `i`.
-    pub(crate) ineq_normals: Mat<f64>,
+    /// `n x m_I`, column-major: column `i` is the normal of inequality row `i`.
+    pub(crate) ineq_normals: Vec<f64>,
     pub(crate) ineq_lower: Vec<f64>,
     pub(crate) lower: Vec<f64>,
     pub(crate) upper: Vec<f64>,
@@ -111,6 +113,12 @@ fn check_len(field: &'static str, expected: usize, got: usize) -> Result<(), QpE
     }
 }
 
+/// The rows of `m` as contiguous columns: `n x m` column-major.
+fn transposed(m: MatRef<'_, f64>) -> Vec<f64> {
+    let (rows, n) = (m.nrows(), m.ncols());
+    (0..rows * n).map(|k| m[(k / n, k % n)]).collect()
+}
+
 fn col_to_vec(c: ColRef<'_, f64>) -> Vec<f64> {
     (0..c.nrows()).map(|i| c[i]).collect()
 }
@@ -148,14 +156,19 @@ impl Problem {
                 }
             }
         }
-        let hessian = Mat::from_fn(n, n, |i, j| 0.5 * (hessian[(i, j)] + hessian[(j, i)]));
+        let hessian: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k % n, k / n);
+                0.5 * (hessian[(i, j)] + hessian[(j, i)])
+            })
+            .collect();
         Ok(Self {
             hessian,
             linear,
             constant: 0.0,
-            eq_normals: Mat::zeros(n, 0),
+            eq_normals: Vec::new(),
             eq_rhs: Vec::new(),
-            ineq_normals: Mat::zeros(n, 0),
+            ineq_normals: Vec::new(),
             ineq_lower: Vec::new(),
             lower: vec![f64::NEG_INFINITY; n],
             upper: vec![f64::INFINITY; n],
@@ -187,7 +200,7 @@ impl Problem {
         check_finite_mat("equalities.matrix", matrix)?;
         let rhs = col_to_vec(rhs);
         check_finite_vec("equalities.rhs", &rhs)?;
-        self.eq_normals = matrix.transpose().to_owned();
+        self.eq_normals = transposed(matrix);
         self.eq_rhs = rhs;
         Ok(self)
     }
@@ -208,7 +221,7 @@ impl Problem {
         check_finite_mat("inequalities.matrix", matrix)?;
         let lower = col_to_vec(lower);
         check_finite_vec("inequalities.lower", &lower)?;
-        self.ineq_normals = matrix.transpose().to_owned();
+        self.ineq_normals = transposed(matrix);
         self.ineq_lower = lower;
         Ok(self)
     }
@@ -301,7 +314,8 @@ impl Problem {
     }
     /// The Hessian `G` (`n x n`, symmetric).
     pub fn hessian(&self) -> MatRef<'_, f64> {
-        self.hessian.as_ref()
+        let n = self.n();
+        MatRef::from_column_major_slice(&self.hessian, n, n)
     }
     /// The linear term `c`.
     pub fn linear(&self) -> ColRef<'_, f64> {
@@ -313,7 +327,7 @@ impl Problem {
     }
     /// The equality matrix `A_E` (`m_E x n`; a transposed view of the stored normals).
     pub fn equality_matrix(&self) -> MatRef<'_, f64> {
-        self.eq_normals.as_ref().transpose()
+        MatRef::from_column_major_slice(&self.eq_normals, self.n(), self.n_equalities()).transpose()
     }
     /// The equality right-hand side `b_E`.
     pub fn equality_rhs(&self) -> ColRef<'_, f64> {
@@ -321,7 +335,8 @@ impl Problem {
     }
     /// The inequality matrix `A_I` (`m_I x n`).
     pub fn inequality_matrix(&self) -> MatRef<'_, f64> {
-        self.ineq_normals.as_ref().transpose()
+        MatRef::from_column_major_slice(&self.ineq_normals, self.n(), self.n_inequalities())
+            .transpose()
     }
     /// The inequality lower sides `b_I` in `A_I x >= b_I`.
     pub fn inequality_lower(&self) -> ColRef<'_, f64> {
@@ -349,7 +364,7 @@ impl Problem {
         let n = self.n();
         let mut f = self.constant;
         for j in 0..n {
-            let col = self.hessian.col_as_slice(j);
+            let col = &self.hessian[j * n..j * n + n];
             f += x[j] * (0.5 * crate::kernels::dot(col, x) + self.linear[j]);
         }
         f

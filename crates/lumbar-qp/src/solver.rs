@@ -164,6 +164,19 @@ struct Workspace {
     ap: Vec<f64>,
     anorm: Vec<f64>,
     skip: Vec<bool>,
+    /// finite, non-fixed lower bounds / upper bounds; fixed variables
+    lo_idx: Vec<usize>,
+    up_idx: Vec<usize>,
+    fix_idx: Vec<usize>,
+    x_save: Vec<f64>,
+    // kept between solves (see `run`)
+    cache_g: Vec<f64>,
+    cache_eq: Vec<f64>,
+    cache_ineq: Vec<f64>,
+    chol_ok: bool,
+    factor_ok: bool,
+    /// `g`, `d` and `lam` are those of the current `x` and working set
+    lam_current: bool,
     // results
     status: Option<Status>,
     iterations: usize,
@@ -237,17 +250,24 @@ impl ActiveSetSolver {
     /// computes its equality-constrained minimiser and multipliers: if that point is feasible
     /// and every multiplier is non-negative it is optimal and the solve ends after this one
     /// check (0 iterations). Otherwise phase 2 (or phase 1, if the point is infeasible) goes on
-    /// from there. Ids that are dependent on the others are skipped.
+    /// from there. Ids that are dependent on the others, and bounds that are infinite in this
+    /// problem, are skipped: a warm start is a hint, any working set gives the optimum.
     ///
     /// # Errors
-    /// [`QpError::UnknownConstraint`] if an id does not exist in `problem`.
+    /// [`QpError::UnknownConstraint`] if an id is out of range for `problem` (a row index past
+    /// the last row, a variable index past `n`).
     pub fn solve_from(
         &mut self,
         problem: &Problem,
         working_set: &[ConstraintId],
     ) -> Result<Status, QpError> {
         for &id in working_set {
-            if !problem.has_constraint(id) {
+            let in_range = match id {
+                ConstraintId::Equality(i) => i < problem.n_equalities(),
+                ConstraintId::Inequality(i) => i < problem.n_inequalities(),
+                ConstraintId::Lower(j) | ConstraintId::Upper(j) => j < problem.n(),
+            };
+            if !in_range {
                 return Err(QpError::UnknownConstraint { id });
             }
         }
@@ -342,6 +362,10 @@ impl Workspace {
         let (n, me, mi) = (pb.n(), pb.n_equalities(), pb.n_inequalities());
         let m = me + mi + 2 * n + 1;
         let n1 = n + 1;
+        if (n, me, mi) != (self.n, self.me, self.mi) {
+            self.chol_ok = false;
+            self.factor_ok = false;
+        }
         self.n = n;
         self.me = me;
         self.mi = mi;
@@ -378,6 +402,7 @@ impl Workspace {
         resize(&mut self.fixed, n, false);
         for v in [
             &mut self.x,
+            &mut self.x_save,
             &mut self.g,
             &mut self.d,
             &mut self.dk,
@@ -390,6 +415,20 @@ impl Workspace {
             resize(v, m, 0.0);
         }
         resize(&mut self.skip, m, false);
+        for v in [&mut self.lo_idx, &mut self.up_idx, &mut self.fix_idx] {
+            if v.capacity() < n {
+                *v = Vec::with_capacity(n);
+            }
+        }
+        if self.cache_g.capacity() < n * n {
+            self.cache_g = Vec::with_capacity(n * n);
+        }
+        if self.cache_eq.capacity() < n * me {
+            self.cache_eq = Vec::with_capacity(n * me);
+        }
+        if self.cache_ineq.capacity() < n * mi {
+            self.cache_ineq = Vec::with_capacity(n * mi);
+        }
         resize(&mut self.mult_eq, me, 0.0);
         resize(&mut self.mult_ineq, mi, 0.0);
         resize(&mut self.mult_lo, n, 0.0);
@@ -465,23 +504,11 @@ impl Workspace {
     #[inline]
     fn normal_dot(&self, pb: &Problem, k: usize, v: &[f64]) -> f64 {
         match self.kind(k) {
-            Kind::Eq(i) => dot(pb.eq_normals.col_as_slice(i), v),
-            Kind::Ineq(i) => dot(pb.ineq_normals.col_as_slice(i), v),
+            Kind::Eq(i) => dot(&pb.eq_normals[i * self.n..i * self.n + self.n], v),
+            Kind::Ineq(i) => dot(&pb.ineq_normals[i * self.n..i * self.n + self.n], v),
             Kind::Lo(j) => v[j],
             Kind::Up(j) => -v[j],
             Kind::Elastic => 0.0,
-        }
-    }
-
-    /// The inequality-like constraints that exist (finite bounds; the upper bound of a fixed
-    /// variable is represented by its lower bound, as an equality).
-    #[inline]
-    fn present(&self, pb: &Problem, k: usize) -> bool {
-        match self.kind(k) {
-            Kind::Eq(_) | Kind::Ineq(_) => true,
-            Kind::Lo(j) => pb.lower[j].is_finite(),
-            Kind::Up(j) => pb.upper[j].is_finite() && !self.fixed[j],
-            Kind::Elastic => false,
         }
     }
 
@@ -494,8 +521,8 @@ impl Workspace {
         for c in 0..nd {
             let col = &self.j[c * ld..c * ld + nd];
             let mut v = match kind {
-                Kind::Eq(i) => dot(pb.eq_normals.col_as_slice(i), &col[..n]),
-                Kind::Ineq(i) => dot(pb.ineq_normals.col_as_slice(i), &col[..n]),
+                Kind::Eq(i) => dot(&pb.eq_normals[i * n..i * n + n], &col[..n]),
+                Kind::Ineq(i) => dot(&pb.ineq_normals[i * n..i * n + n], &col[..n]),
                 Kind::Lo(j) => col[j],
                 Kind::Up(j) => -col[j],
                 Kind::Elastic => 0.0,
@@ -639,31 +666,66 @@ impl Workspace {
     fn gradient(&mut self, pb: &Problem) {
         let n = self.n;
         for i in 0..n {
-            self.g[i] = dot(pb.hessian.col_as_slice(i), &self.x[..n]) + pb.linear[i];
+            self.g[i] = dot(&pb.hessian[i * n..i * n + n], &self.x[..n]) + pb.linear[i];
         }
     }
 
-    /// Residuals `a_k'x - b_k` of every existing constraint, from scratch.
+    /// Residuals `a_k'x - b_k` of every existing constraint, from scratch (by family: rows
+    /// are contiguous slices, bounds are single entries).
     fn residuals(&mut self, pb: &Problem) {
-        let n = self.n;
-        for k in 0..self.m - 1 {
-            if self.is_equality(k) || self.present(pb, k) {
-                self.res[k] = self.normal_dot(pb, k, &self.x[..n]) - self.rhs(pb, k);
+        let (n, me, mi) = (self.n, self.me, self.mi);
+        let x = &self.x[..n];
+        for (i, a) in pb.eq_normals.chunks_exact(n).enumerate() {
+            self.res[i] = dot(a, x) - pb.eq_rhs[i];
+        }
+        for (i, a) in pb.ineq_normals.chunks_exact(n).enumerate() {
+            self.res[me + i] = dot(a, x) - pb.ineq_lower[i];
+        }
+        let (lo, up) = self.res[me + mi..me + mi + 2 * n].split_at_mut(n);
+        for j in 0..n {
+            lo[j] = if pb.lower[j].is_finite() {
+                x[j] - pb.lower[j]
             } else {
-                self.res[k] = 0.0;
-            }
+                0.0
+            };
+            up[j] = if pb.upper[j].is_finite() {
+                pb.upper[j] - x[j]
+            } else {
+                0.0
+            };
         }
     }
 
     fn run(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> Status {
-        for &k in &self.w {
-            if let Some(p) = self.pos.get_mut(k) {
-                *p = NOT_IN;
+        let (n, me, mi) = (pb.n(), pb.n_equalities(), pb.n_inequalities());
+        // What can be kept from the last solve: L^-T if G is the same (compared entry by entry,
+        // ~n^2 comparisons against ~n^3/2 flops of set-up), and the whole factorisation of the
+        // working set if the rows and the fixed variables are the same too and the warm start
+        // is the last working set: the common case along a sweep of c and b.
+        let same_shape =
+            self.n == n && self.me == me && self.mi == mi && self.pos.len() == me + mi + 2 * n + 1;
+        let same_g = same_shape && self.chol_ok && self.cache_g == pb.hessian;
+        let same_rows =
+            same_g && self.cache_eq == pb.eq_normals && self.cache_ineq == pb.ineq_normals;
+        let same_fixed =
+            same_shape && (0..n).all(|j| self.fixed[j] == (pb.lower[j] == pb.upper[j]));
+        let keep_factor = same_rows
+            && same_fixed
+            && self.factor_ok
+            && self.ld == n
+            && warm == self.working_set.as_slice();
+        self.factor_ok = false;
+        self.lam_current = false;
+        if !keep_factor {
+            for &k in &self.w {
+                if let Some(p) = self.pos.get_mut(k) {
+                    *p = NOT_IN;
+                }
             }
+            self.w.clear();
+            self.t = 0;
         }
-        self.w.clear();
         self.size_for(pb);
-        let n = self.n;
         self.iterations = 0;
         self.working_set.clear();
         self.conflicting.clear();
@@ -674,62 +736,88 @@ impl Workspace {
         self.x.fill(0.0);
         self.objective = pb.constant;
         self.kkt = Kkt::default();
-        for &k in &self.w {
-            self.pos[k] = NOT_IN;
-        }
-        self.w.clear();
-        self.t = 0;
+        self.lo_idx.clear();
+        self.up_idx.clear();
+        self.fix_idx.clear();
         for j in 0..n {
-            self.fixed[j] = pb.lower[j] == pb.upper[j];
-        }
-        for k in 0..self.m - 1 {
-            self.anorm[k] = match self.kind(k) {
-                Kind::Eq(i) => {
-                    kernels::dot(pb.eq_normals.col_as_slice(i), pb.eq_normals.col_as_slice(i))
-                        .sqrt()
+            let fixed = pb.lower[j] == pb.upper[j];
+            self.fixed[j] = fixed;
+            if fixed {
+                self.fix_idx.push(j);
+            } else {
+                if pb.lower[j].is_finite() {
+                    self.lo_idx.push(j);
                 }
-                Kind::Ineq(i) => {
-                    let a = pb.ineq_normals.col_as_slice(i);
-                    dot(a, a).sqrt()
+                if pb.upper[j].is_finite() {
+                    self.up_idx.push(j);
                 }
-                _ => 1.0,
-            };
+            }
         }
-        self.anorm[self.m - 1] = 1.0;
+        if !same_rows {
+            for (i, a) in pb.eq_normals.chunks_exact(n).enumerate() {
+                self.anorm[i] = dot(a, a).sqrt();
+            }
+            for (i, a) in pb.ineq_normals.chunks_exact(n).enumerate() {
+                self.anorm[me + i] = dot(a, a).sqrt();
+            }
+            self.anorm[me + mi..].fill(1.0);
+            resize(&mut self.cache_eq, pb.eq_normals.len(), 0.0);
+            self.cache_eq.copy_from_slice(&pb.eq_normals);
+            resize(&mut self.cache_ineq, pb.ineq_normals.len(), 0.0);
+            self.cache_ineq.copy_from_slice(&pb.ineq_normals);
+        }
 
         // Thesis figure D.1, step 1: is G positive definite?
-        for c in 0..n {
-            self.chol[c * n..c * n + n].copy_from_slice(pb.hessian.col_as_slice(c));
-        }
-        let Some(mem) = self.mem.as_mut() else {
-            return Status::NumericalBreakdown;
-        };
-        if let Err(e) =
-            kernels::cholesky_inverse(&mut self.chol, &mut self.linv_t, n, PIVOT_TINY, &mut mem.0)
-        {
-            return Status::NotPositiveDefinite {
-                pivot: e.pivot,
-                value: e.value,
+        if !same_g {
+            self.chol_ok = false;
+            self.chol[..n * n].copy_from_slice(&pb.hessian);
+            let Some(mem) = self.mem.as_mut() else {
+                return Status::NumericalBreakdown;
             };
+            if let Err(e) = kernels::cholesky_inverse(
+                &mut self.chol,
+                &mut self.linv_t,
+                n,
+                PIVOT_TINY,
+                &mut mem.0,
+            ) {
+                return Status::NotPositiveDefinite {
+                    pivot: e.pivot,
+                    value: e.value,
+                };
+            }
+            resize(&mut self.cache_g, n * n, 0.0);
+            self.cache_g.copy_from_slice(&pb.hessian);
+            self.chol_ok = true;
         }
 
-        // Working set: equalities, then the warm start.
-        self.reset_phase2();
         let dep = st.dependency_tolerance;
-        for k in 0..self.me + 2 * n + self.mi {
-            if self.is_equality(k) {
+        if !keep_factor {
+            // Working set: equalities, then the warm start.
+            self.reset_phase2();
+            for k in 0..me {
                 let _dependent = !self.try_add(pb, k, false, dep);
             }
-        }
-        for &id in warm {
-            let mut k = self.index_of(id);
-            if let ConstraintId::Upper(j) = id
-                && self.fixed[j]
-            {
-                k = self.index_of(ConstraintId::Lower(j));
-            }
-            if self.pos[k] == NOT_IN {
+            for idx in 0..self.fix_idx.len() {
+                let k = me + mi + self.fix_idx[idx];
                 let _dependent = !self.try_add(pb, k, false, dep);
+            }
+            for &id in warm {
+                let mut k = self.index_of(id);
+                if let ConstraintId::Upper(j) = id
+                    && self.fixed[j]
+                {
+                    k = self.index_of(ConstraintId::Lower(j));
+                }
+                // a bound that is infinite in this problem is no constraint: skip it
+                let exists = match id {
+                    ConstraintId::Lower(j) => pb.lower[j].is_finite(),
+                    ConstraintId::Upper(j) => pb.upper[j].is_finite(),
+                    _ => true,
+                };
+                if exists && self.pos[k] == NOT_IN {
+                    let _dependent = !self.try_add(pb, k, false, dep);
+                }
             }
         }
 
@@ -743,8 +831,9 @@ impl Workspace {
 
         // Equalities (and fixed variables) that were dependent must still hold.
         let mut bad_eq = None;
-        for k in 0..self.m - 1 {
-            if self.is_equality(k) && self.pos[k] == NOT_IN {
+        let eq_like = (0..me).chain(self.fix_idx.iter().map(|&j| me + mi + j));
+        for k in eq_like {
+            if self.pos[k] == NOT_IN {
                 let tol = st.feasibility_tolerance * (1.0 + self.rhs(pb, k).abs());
                 if self.res[k].abs() > tol {
                     bad_eq = Some(k);
@@ -765,16 +854,39 @@ impl Workspace {
             return Status::Infeasible { violation: viol };
         }
 
-        let mut worst = 0.0_f64;
-        let mut worst_k = NOT_IN;
-        for k in 0..self.m - 1 {
-            if self.pos[k] == NOT_IN && !self.is_equality(k) && self.present(pb, k) {
-                let tol = st.feasibility_tolerance * (1.0 + self.rhs(pb, k).abs());
-                if self.res[k] < -tol && -self.res[k] > worst {
-                    worst = -self.res[k];
-                    worst_k = k;
-                }
+        let (mut worst, mut worst_k) = self.most_violated(pb, st);
+        // Crash (not in appendix D): while the minimiser on the working set violates a row,
+        // add the most violated one and move to the new minimiser, as long as the rows stay
+        // independent and fewer than n. Along the way x is not feasible, so this is a guess of
+        // the active set, not a primal step; it usually ends at a feasible point close to the
+        // optimum, where phase 2 only releases the rows with negative multipliers. If it does
+        // not, phase 1 starts from where it stopped.
+        let dep = st.dependency_tolerance;
+        // the point with the least largest violation seen, where phase 1 starts if needed
+        let (mut best, mut best_k) = (worst, worst_k);
+        self.x_save[..n].copy_from_slice(&self.x[..n]);
+        while worst_k != NOT_IN && self.t < n && self.iterations < st.max_iterations {
+            if !self.try_add(pb, worst_k, false, dep) {
+                break;
             }
+            self.iterations += 1;
+            self.eqp_point(pb);
+            if !self.x[..n].iter().all(|v| v.is_finite()) {
+                self.x.fill(0.0);
+                return Status::NumericalBreakdown;
+            }
+            self.residuals(pb);
+            (worst, worst_k) = self.most_violated(pb, st);
+            if worst_k != NOT_IN && worst < best {
+                (best, best_k) = (worst, worst_k);
+                self.x_save[..n].copy_from_slice(&self.x[..n]);
+            }
+        }
+        if worst_k != NOT_IN {
+            // the crash failed: phase 1 from the least violated point it saw
+            self.x[..n].copy_from_slice(&self.x_save[..n]);
+            self.residuals(pb);
+            (worst, worst_k) = (best, best_k);
         }
         let mut stationary = true;
         if worst_k != NOT_IN {
@@ -797,7 +909,42 @@ impl Workspace {
             self.working_set.clear();
             return Status::NumericalBreakdown;
         }
+        self.factor_ok = status == Status::Optimal && self.ld == n;
         status
+    }
+
+    /// The most violated inequality-like row off the working set, beyond the feasibility
+    /// tolerance: `(violation, k)`, `k = NOT_IN` if none.
+    fn most_violated(&self, pb: &Problem, st: &Settings) -> (f64, usize) {
+        let (n, me, mi) = (self.n, self.me, self.mi);
+        let mut worst = 0.0_f64;
+        let mut worst_k = NOT_IN;
+        let ftol = st.feasibility_tolerance;
+        let mut check = |k: usize, r: f64, b: f64| {
+            if r < -ftol * (1.0 + b.abs()) && -r > worst {
+                worst = -r;
+                worst_k = k;
+            }
+        };
+        for i in 0..mi {
+            let k = me + i;
+            if self.pos[k] == NOT_IN {
+                check(k, self.res[k], pb.ineq_lower[i]);
+            }
+        }
+        for &j in &self.lo_idx {
+            let k = me + mi + j;
+            if self.pos[k] == NOT_IN {
+                check(k, self.res[k], pb.lower[j]);
+            }
+        }
+        for &j in &self.up_idx {
+            let k = me + mi + n + j;
+            if self.pos[k] == NOT_IN {
+                check(k, self.res[k], pb.upper[j]);
+            }
+        }
+        (worst, worst_k)
     }
 
     fn eqp_point(&mut self, pb: &Problem) {
@@ -825,34 +972,54 @@ impl Workspace {
     /// `p` holds the step (with `p[n]` the elastic component in phase 1). Fills `ap` with
     /// `a_k'p` (x part only). Returns `(alpha_max, k)` (`k = NOT_IN` if nothing blocks).
     fn ratio_test(&mut self, pb: &Problem, phase1: bool, bland: bool) -> (f64, usize) {
-        let n = self.n;
+        let (n, me, mi) = (self.n, self.me, self.mi);
         let pnorm = norm_inf(&self.p[..self.nd]);
+        let thr = STEP_TINY * pnorm;
         let ps = if phase1 { self.p[n] } else { 0.0 };
         let s = if phase1 { self.x[n] } else { 0.0 };
         let mut best = f64::INFINITY;
         let mut best_k = NOT_IN;
         let mut best_rate = 0.0;
-        for k in 0..self.m - 1 {
-            if self.pos[k] != NOT_IN || self.is_equality(k) || !self.present(pb, k) {
-                continue;
-            }
-            let apx = self.normal_dot(pb, k, &self.p[..n]);
-            self.ap[k] = apx;
-            if self.skip[k] {
-                continue;
-            }
-            let ap = apx + ps;
-            let rate = -ap / self.anorm[k];
-            if rate > STEP_TINY * pnorm {
-                let alpha = (self.res[k] + s).max(0.0) / -ap;
-                let better = alpha < best
-                    || (alpha == best && if bland { k < best_k } else { rate > best_rate });
-                if better {
-                    best = alpha;
-                    best_k = k;
-                    best_rate = rate;
+        let mut consider = |k: usize, ap: f64, res: f64, anorm: f64, skip: bool| {
+            if ap < 0.0 && !skip {
+                let rate = -ap / anorm;
+                if rate > thr {
+                    let alpha = (res + s).max(0.0) / -ap;
+                    let better = alpha < best
+                        || (alpha == best && if bland { k < best_k } else { rate > best_rate });
+                    if better {
+                        best = alpha;
+                        best_k = k;
+                        best_rate = rate;
+                    }
                 }
             }
+        };
+        let p = &self.p[..n];
+        for (i, a) in pb.ineq_normals.chunks_exact(n).enumerate() {
+            let k = me + i;
+            if self.pos[k] != NOT_IN {
+                continue;
+            }
+            let apx = dot(a, p);
+            self.ap[k] = apx;
+            consider(k, apx + ps, self.res[k], self.anorm[k], self.skip[k]);
+        }
+        for &j in &self.lo_idx {
+            let k = me + mi + j;
+            if self.pos[k] != NOT_IN {
+                continue;
+            }
+            self.ap[k] = p[j];
+            consider(k, p[j] + ps, self.res[k], 1.0, self.skip[k]);
+        }
+        for &j in &self.up_idx {
+            let k = me + mi + n + j;
+            if self.pos[k] != NOT_IN {
+                continue;
+            }
+            self.ap[k] = -p[j];
+            consider(k, ps - p[j], self.res[k], 1.0, self.skip[k]);
         }
         if phase1 {
             let k = self.m - 1; // the elastic bound s >= 0
@@ -868,17 +1035,28 @@ impl Workspace {
     }
 
     /// Moves `x` by `alpha p` and updates the residuals off the working set.
-    fn step(&mut self, pb: &Problem, alpha: f64, phase1: bool) {
-        let nd = self.nd;
+    fn step(&mut self, alpha: f64) {
+        let (n, nd, me, mi) = (self.n, self.nd, self.me, self.mi);
         for i in 0..nd {
             self.x[i] += alpha * self.p[i];
         }
-        for k in 0..self.m - 1 {
-            if self.pos[k] == NOT_IN && !self.is_equality(k) && self.present(pb, k) {
+        for k in me..me + mi {
+            if self.pos[k] == NOT_IN {
                 self.res[k] += alpha * self.ap[k];
             }
         }
-        let _ = phase1;
+        for &j in &self.lo_idx {
+            let k = me + mi + j;
+            if self.pos[k] == NOT_IN {
+                self.res[k] += alpha * self.ap[k];
+            }
+        }
+        for &j in &self.up_idx {
+            let k = me + mi + n + j;
+            if self.pos[k] == NOT_IN {
+                self.res[k] += alpha * self.ap[k];
+            }
+        }
     }
 
     fn clear_skips(&mut self) {
@@ -978,7 +1156,7 @@ impl Workspace {
                     continue;
                 }
             }
-            self.step(pb, alpha, true);
+            self.step(alpha);
             self.iterations += 1;
             degenerate = if alpha == 0.0 { degenerate + 1 } else { 0 };
             self.clear_skips();
@@ -1069,7 +1247,11 @@ impl Workspace {
                 self.multipliers_from_d();
                 let gscale = norm_inf(&self.g[..n]);
                 match self.pick_release(bland, gscale, st) {
-                    None => return Status::Optimal,
+                    None => {
+                        // g, d = J'g and lambda are those of the final x: finish reuses them
+                        self.lam_current = true;
+                        return Status::Optimal;
+                    }
                     Some(q) => {
                         self.release(pb, q);
                         self.iterations += 1;
@@ -1099,7 +1281,7 @@ impl Workspace {
                 }
             }
             let alpha = if blocked { alpha_max } else { 1.0 };
-            self.step(pb, alpha, false);
+            self.step(alpha);
             self.iterations += 1;
             degenerate = if alpha == 0.0 { degenerate + 1 } else { 0 };
             self.clear_skips();
@@ -1120,13 +1302,17 @@ impl Workspace {
             self.nd = n;
         }
         self.residuals(pb);
-        self.gradient(pb);
+        if !self.lam_current {
+            self.gradient(pb);
+        }
         self.objective = 0.5 * dot(&self.x[..n], &self.g[..n])
             + 0.5 * dot(&self.x[..n], &pb.linear)
             + pb.constant;
         if with_multipliers && self.ld == n {
-            self.jt_vec(true);
-            self.multipliers_from_d();
+            if !self.lam_current {
+                self.jt_vec(true);
+                self.multipliers_from_d();
+            }
             for i in 0..self.t {
                 let k = self.w[i];
                 let l = self.lam[i];
@@ -1155,49 +1341,45 @@ impl Workspace {
                 self.working_set.push(id);
             }
         }
-        // KKT residuals
+        // KKT residuals, by family
+        let (me, mi) = (self.me, self.mi);
         let mut primal = 0.0_f64;
         let mut dual = 0.0_f64;
         let mut comp = 0.0_f64;
-        for k in 0..self.m - 1 {
-            let eq = self.is_equality(k);
-            if !eq && !self.present(pb, k) {
-                continue;
-            }
-            let r = self.res[k];
-            let lam = match self.kind(k) {
-                Kind::Eq(i) => self.mult_eq[i],
-                Kind::Ineq(i) => self.mult_ineq[i],
-                Kind::Lo(j) => self.mult_lo[j],
-                Kind::Up(j) => self.mult_up[j],
-                Kind::Elastic => 0.0,
-            };
-            if eq {
-                primal = primal.max(r.abs());
-            } else {
-                primal = primal.max((-r).max(0.0));
-                dual = dual.max((-lam).max(0.0));
-                comp = comp.max((lam * r).abs());
-            }
-            if let Kind::Lo(j) = self.kind(k)
-                && self.fixed[j]
-            {
-                dual = dual.max((-self.mult_up[j]).max(0.0));
-                comp = comp.max((self.mult_up[j] * r).abs());
-            }
+        for k in 0..me {
+            primal = primal.max(self.res[k].abs());
+        }
+        let mut ineq = |r: f64, lam: f64| {
+            primal = primal.max((-r).max(0.0));
+            dual = dual.max((-lam).max(0.0));
+            comp = comp.max((lam * r).abs());
+        };
+        for i in 0..mi {
+            ineq(self.res[me + i], self.mult_ineq[i]);
+        }
+        for &j in &self.lo_idx {
+            ineq(self.res[me + mi + j], self.mult_lo[j]);
+        }
+        for &j in &self.up_idx {
+            ineq(self.res[me + mi + n + j], self.mult_up[j]);
+        }
+        for &j in &self.fix_idx {
+            let r = self.res[me + mi + j];
+            ineq(r, self.mult_lo[j]);
+            ineq(-r, self.mult_up[j]);
         }
         // stationarity: g - A_E'l_E - A_I'l_I - l_lo + l_up
         self.p[..n].copy_from_slice(&self.g[..n]);
         for i in 0..self.me {
             let l = self.mult_eq[i];
             if l != 0.0 {
-                axpy(-l, pb.eq_normals.col_as_slice(i), &mut self.p[..n]);
+                axpy(-l, &pb.eq_normals[i * n..i * n + n], &mut self.p[..n]);
             }
         }
         for i in 0..self.mi {
             let l = self.mult_ineq[i];
             if l != 0.0 {
-                axpy(-l, pb.ineq_normals.col_as_slice(i), &mut self.p[..n]);
+                axpy(-l, &pb.ineq_normals[i * n..i * n + n], &mut self.p[..n]);
             }
         }
         for j in 0..n {

@@ -76,3 +76,51 @@ fn a_wrong_warm_start_still_reaches_the_optimum() {
         assert!(rel_diff(&xw, &xc) <= 1e-9, "seed {seed}");
     }
 }
+
+/// The solver keeps `L^-T` and the working-set factorisation between solves when `G` and the
+/// rows are unchanged; any change in them must be noticed (a same-shape problem with one
+/// entry of `G`, of a row, or a fixed variable changed gives the fresh solver's answer).
+#[test]
+fn kept_factorisations_are_dropped_when_the_matrices_change() {
+    use crate::common::Dense;
+    let mut kept = ActiveSetSolver::new(Settings::default()).unwrap();
+    for seed in 0..100u64 {
+        let base = thesis_shape(seed, true, true);
+        let p0 = base.problem();
+        assert_eq!(kept.solve(&p0).unwrap(), Status::Optimal);
+        let ws = kept.working_set().to_vec();
+        let mut variants: Vec<Dense> = Vec::new();
+        let mut g = base.clone();
+        g.g[0] *= 1.5;
+        variants.push(g);
+        let mut a = base.clone();
+        let last = a.ineq.len() - 1;
+        a.ineq[last].0[(seed % 7) as usize] += 0.5;
+        variants.push(a);
+        let mut f = base.clone();
+        if let Some((l, u)) = f.bounds.as_mut() {
+            u[(seed % 7) as usize] = l[(seed % 7) as usize]; // fix one activity at 0
+        }
+        variants.push(f);
+        for v in &variants {
+            let p = v.problem();
+            let status = kept.solve_from(&p, &ws).unwrap();
+            let (fresh_status, fresh, _) = crate::common::ours(v);
+            assert_eq!(
+                std::mem::discriminant(&status),
+                std::mem::discriminant(&fresh_status),
+                "seed {seed}"
+            );
+            if status != Status::Optimal {
+                // fixing an activity at 0 can make the problem infeasible; so must both say
+                assert!(matches!(status, Status::Infeasible { .. }));
+                continue;
+            }
+            let x: Vec<f64> = kept.x().iter().copied().collect();
+            assert!(rel_diff(&x, &fresh) <= 1e-9, "seed {seed}");
+            // and back to the original problem, warm from the variant's working set
+            let ws2 = kept.working_set().to_vec();
+            assert_eq!(kept.solve_from(&p0, &ws2).unwrap(), Status::Optimal);
+        }
+    }
+}
