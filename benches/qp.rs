@@ -560,6 +560,19 @@ fn criterion_groups(c: &mut Criterion) {
 }
 
 fn main() {
+    // `LUMBAR_QP_PROFILE=1 cargo bench --bench qp`: only cold solves of the thesis-shape
+    // problems for a few seconds, for `perf record`.
+    if std::env::var_os("LUMBAR_QP_PROFILE").is_some() {
+        let problems: Vec<Problem> = (0..200).map(|s| thesis_shape(s, 0.0)).collect();
+        let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();
+        let t = Instant::now();
+        while t.elapsed() < Duration::from_secs(4) {
+            for p in &problems {
+                black_box(solver.solve(p).unwrap());
+            }
+        }
+        return;
+    }
     ratio_tables();
     let mut c = Criterion::default().configure_from_args();
     criterion_groups(&mut c);

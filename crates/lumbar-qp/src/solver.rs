@@ -866,17 +866,29 @@ impl Workspace {
         let (mut best, mut best_k) = (worst, worst_k);
         self.x_save[..n].copy_from_slice(&self.x[..n]);
         while worst_k != NOT_IN && self.t < n && self.iterations < st.max_iterations {
-            if !self.try_add(pb, worst_k, false, dep) {
+            // The new minimiser is x + tau z with z = J2 J2'a_k (G-conjugate to the working
+            // set, so the rows already in it stay active) and tau = -r_k / |J2'a_k|^2: the
+            // primal half of a Goldfarb-Idnani step, O(n^2 + m n) instead of a fresh solve.
+            let k = worst_k;
+            self.jt_normal(pb, k, false);
+            if !self.independent(dep) {
                 break;
             }
-            self.iterations += 1;
-            self.eqp_point(pb);
-            if !self.x[..n].iter().all(|v| v.is_finite()) {
-                self.x.fill(0.0);
-                return Status::NumericalBreakdown;
+            let (t, ld) = (self.t, self.ld);
+            self.p[..n].fill(0.0);
+            let mut az = 0.0;
+            for c in t..n {
+                let coef = self.dk[c];
+                az += coef * coef;
+                axpy(coef, &self.j[c * ld..c * ld + n], &mut self.p[..n]);
             }
-            self.residuals(pb);
-            (worst, worst_k) = self.most_violated(pb, st);
+            let tau = -self.res[k] / az;
+            if !tau.is_finite() {
+                break;
+            }
+            self.add_column(k);
+            self.iterations += 1;
+            (worst, worst_k) = self.crash_move(pb, st, tau);
             if worst_k != NOT_IN && worst < best {
                 (best, best_k) = (worst, worst_k);
                 self.x_save[..n].copy_from_slice(&self.x[..n]);
@@ -942,6 +954,57 @@ impl Workspace {
             let k = me + mi + n + j;
             if self.pos[k] == NOT_IN {
                 check(k, self.res[k], pb.upper[j]);
+            }
+        }
+        (worst, worst_k)
+    }
+
+    /// One pass for a crash move: `x += tau p`, each residual off the working set updated
+    /// by `tau a_i'p`, and the most violated row found (`step`, `ratio_test` and
+    /// `most_violated` fused: the crash needs no ratio test).
+    fn crash_move(&mut self, pb: &Problem, st: &Settings, tau: f64) -> (f64, usize) {
+        let (n, me, mi) = (self.n, self.me, self.mi);
+        let ftol = st.feasibility_tolerance;
+        for i in 0..n {
+            self.x[i] += tau * self.p[i];
+        }
+        let p = &self.p[..n];
+        let mut worst = 0.0_f64;
+        let mut worst_k = NOT_IN;
+        let mut check = |k: usize, r: f64, b: f64| {
+            if r < -ftol * (1.0 + b.abs()) && -r > worst {
+                worst = -r;
+                worst_k = k;
+            }
+        };
+        for (i, a) in pb.ineq_normals.chunks_exact(n).enumerate() {
+            let k = me + i;
+            if self.pos[k] == NOT_IN {
+                let r = self.res[k] + tau * dot(a, p);
+                self.res[k] = r;
+                check(k, r, pb.ineq_lower[i]);
+            } else {
+                self.res[k] = 0.0;
+            }
+        }
+        for &j in &self.lo_idx {
+            let k = me + mi + j;
+            if self.pos[k] == NOT_IN {
+                let r = self.res[k] + tau * p[j];
+                self.res[k] = r;
+                check(k, r, pb.lower[j]);
+            } else {
+                self.res[k] = 0.0;
+            }
+        }
+        for &j in &self.up_idx {
+            let k = me + mi + n + j;
+            if self.pos[k] == NOT_IN {
+                let r = self.res[k] - tau * p[j];
+                self.res[k] = r;
+                check(k, r, pb.upper[j]);
+            } else {
+                self.res[k] = 0.0;
             }
         }
         (worst, worst_k)
