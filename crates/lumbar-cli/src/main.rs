@@ -7,6 +7,7 @@
 mod draw;
 mod error;
 mod io;
+mod plot;
 mod point;
 mod reproduce;
 
@@ -17,6 +18,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use lumbar_anatomy::Subject;
 use lumbar_geom::Angle;
 use lumbar_scenarios::equalise::Equalisation;
+use lumbar_scenarios::figures::Figure;
 
 use crate::error::CliError;
 
@@ -157,6 +159,31 @@ enum ReproduceCommand {
         #[arg(long)]
         subject: Option<PathBuf>,
     },
+    /// Figure 8.4a: erector spinae and multifidus activity, 25 lb lift.
+    #[command(name = "fig-8-4a")]
+    Fig84a(FigArgs),
+    /// Figure 8.4b: the same with P3 lowered at 60 and 70 degrees.
+    #[command(name = "fig-8-4b")]
+    Fig84b(FigArgs),
+    /// Figure 8.5: the Floyd and Silver shut-off (T_LIM = 130 lb until 48 degrees).
+    #[command(name = "fig-8-5")]
+    Fig85(FigArgs),
+    /// Figure 8.6: the L1/L2 center of reaction against flexion for each weight of Table 8.1.
+    #[command(name = "fig-8-6")]
+    Fig86(FigArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct FigArgs {
+    /// Output format on stdout.
+    #[arg(long, value_enum, default_value = "text")]
+    format: TableFormat,
+    /// Also write NAME.json, NAME.csv and NAME.svg into this directory.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// The subject (default: the reference subject built into lumbar).
+    #[arg(long)]
+    subject: Option<PathBuf>,
 }
 
 fn subject_or_reference(path: Option<&Path>) -> Result<Subject, CliError> {
@@ -170,6 +197,17 @@ fn subject_or_reference(path: Option<&Path>) -> Result<Subject, CliError> {
 fn json<T: serde::Serialize>(value: &T) -> String {
     // Plain data with string keys and finite numbers serialises.
     serde_json::to_string_pretty(value).unwrap_or_else(|e| unreachable!("serialisable: {e}"))
+}
+
+/// Writes result files into `dir`, each atomically, after every file was computed.
+fn write_all<N: AsRef<str>>(dir: &Path, files: &[(N, String)]) -> Result<(), CliError> {
+    io::create_dir(dir)?;
+    for (name, text) in files {
+        io::write_atomic(&dir.join(name.as_ref()), text.as_bytes())?;
+    }
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_ref()).collect();
+    eprintln!("wrote {} in {}", names.join(", "), dir.display());
+    Ok(())
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -275,13 +313,87 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 TableFormat::Json => println!("{}", json(&table)),
             }
             if let Some(dir) = out {
-                io::create_dir(&dir)?;
-                io::write_atomic(&dir.join("table_8_1.json"), json(&table).as_bytes())?;
-                io::write_atomic(
-                    &dir.join("table_8_1.csv"),
-                    reproduce::table_csv(&table).as_bytes(),
+                let mut files = vec![
+                    ("table_8_1.json", json(&table)),
+                    ("table_8_1.csv", reproduce::table_csv(&table)),
+                ];
+                files.extend(reproduce::table_plots(&table).map_err(|problem| {
+                    CliError::Argument {
+                        arg: "--out",
+                        problem,
+                    }
+                })?);
+                write_all(&dir, &files)?;
+            }
+        }
+        Command::Reproduce {
+            what: ReproduceCommand::Fig86(args),
+        } => {
+            let s = subject_or_reference(args.subject.as_deref())?;
+            let fig = lumbar_scenarios::figures::fig_8_6(&s, &Equalisation::default())?;
+            match args.format {
+                TableFormat::Text => print!("{}", reproduce::fig86_text(&fig)),
+                TableFormat::Csv => print!("{}", reproduce::fig86_csv(&fig)),
+                TableFormat::Json => println!("{}", json(&fig)),
+            }
+            if let Some(dir) = &args.out {
+                let svg = reproduce::fig86_plot(&fig).map_err(|problem| CliError::Argument {
+                    arg: "--out",
+                    problem,
+                })?;
+                write_all(
+                    dir,
+                    &[
+                        ("fig-8-6.json", json(&fig)),
+                        ("fig-8-6.csv", reproduce::fig86_csv(&fig)),
+                        ("fig-8-6.svg", svg),
+                    ],
                 )?;
-                eprintln!("wrote {}/table_8_1.json and table_8_1.csv", dir.display());
+            }
+        }
+        Command::Reproduce { what } => {
+            let (fig, args, title) = match what {
+                ReproduceCommand::Fig84a(a) => (
+                    Figure::Fig84a,
+                    a,
+                    "Figure 8.4a: erector spinae and multifidus activity, 25 lb",
+                ),
+                ReproduceCommand::Fig84b(a) => (
+                    Figure::Fig84b,
+                    a,
+                    "Figure 8.4b: P3 = .19 at 60 deg, .18 at 70 deg",
+                ),
+                ReproduceCommand::Fig85(a) => (
+                    Figure::Fig85,
+                    a,
+                    "Figure 8.5: T_LIM = 130 lb until 48 deg (Floyd and Silver)",
+                ),
+                ReproduceCommand::Table81 { .. } | ReproduceCommand::Fig86(_) => {
+                    unreachable!("matched above")
+                }
+            };
+            let s = subject_or_reference(args.subject.as_deref())?;
+            let run = lumbar_scenarios::figures::figure(&s, fig)?;
+            match args.format {
+                TableFormat::Text => print!("{}", reproduce::run_text(&run)),
+                TableFormat::Csv => print!("{}", reproduce::run_csv(&run)),
+                TableFormat::Json => println!("{}", json(&run)),
+            }
+            if let Some(dir) = &args.out {
+                let svg =
+                    reproduce::run_plot(&run, title).map_err(|problem| CliError::Argument {
+                        arg: "--out",
+                        problem,
+                    })?;
+                let name = fig.name();
+                write_all(
+                    dir,
+                    &[
+                        (format!("{name}.json"), json(&run)),
+                        (format!("{name}.csv"), reproduce::run_csv(&run)),
+                        (format!("{name}.svg"), svg),
+                    ],
+                )?;
             }
         }
     }

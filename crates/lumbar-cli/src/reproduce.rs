@@ -2,7 +2,12 @@
 
 use std::fmt::Write as _;
 
+use lumbar_scenarios::figures::Fig86;
+use lumbar_scenarios::response::PointFields;
+use lumbar_scenarios::scenario::ScenarioRun;
 use lumbar_scenarios::table_8_1::{RowResults, Table};
+
+use crate::plot::{Chart, Curve};
 
 fn rel(ours: f64, thesis: f64) -> f64 {
     (ours - thesis) / thesis.abs()
@@ -50,21 +55,16 @@ pub(crate) fn table_text(t: &Table) -> String {
     s
 }
 
-/// One CSV row per point, every field, units in the column names.
-pub(crate) fn table_csv(t: &Table) -> String {
-    let mut s = String::new();
-    let levels = ["L1L2", "L2L3", "L3L4", "L4L5", "L5S1"];
-    let groups = ["es", "mf", "ld", "ql", "ps", "ra", "ob"];
-    let mut header = vec![
-        "weight_lb".to_owned(),
-        "alpha0_deg".into(),
-        "flexion_deg".into(),
-        "equalised".into(),
-        "within_thesis_range".into(),
-        "spread".into(),
-    ];
-    header.extend(levels.iter().map(|l| format!("reaction_fraction_{l}")));
-    header.extend(groups.iter().map(|g| format!("activity_{g}_psi")));
+const LEVELS: [&str; 5] = ["L1L2", "L2L3", "L3L4", "L4L5", "L5S1"];
+const GROUPS: [&str; 7] = ["es", "mf", "ld", "ql", "ps", "ra", "ob"];
+
+/// The CSV columns of a point's fields, units in the names.
+fn fields_header() -> Vec<String> {
+    let mut header: Vec<String> = LEVELS
+        .iter()
+        .map(|l| format!("reaction_fraction_{l}"))
+        .collect();
+    header.extend(GROUPS.iter().map(|g| format!("activity_{g}_psi")));
     for name in [
         "shear_lb",
         "compression_lb",
@@ -75,14 +75,48 @@ pub(crate) fn table_csv(t: &Table) -> String {
         "external_moment_inlb",
     ] {
         let (stem, unit) = name.rsplit_once('_').unwrap_or((name, ""));
-        header.extend(levels.iter().map(|l| format!("{stem}_{l}_{unit}")));
+        header.extend(LEVELS.iter().map(|l| format!("{stem}_{l}_{unit}")));
     }
+    header
+}
+
+fn fields_cells(f: &PointFields) -> Vec<String> {
+    let mut cells = Vec::with_capacity(47);
+    for arr in [
+        &f.reaction_fraction[..],
+        &f.activity_psi[..],
+        &f.shear_lb[..],
+        &f.compression_lb[..],
+        &f.net_ligament_tension_lb[..],
+        &f.ligament_strand_tension_lb[..],
+        &f.muscle_moment_inlb[..],
+        &f.ligament_moment_inlb[..],
+        &f.external_moment_inlb[..],
+    ] {
+        cells.extend(arr.iter().map(|v| v.to_string()));
+    }
+    cells
+}
+
+/// One CSV row per point, every field, units in the column names.
+pub(crate) fn table_csv(t: &Table) -> String {
+    let mut s = String::new();
+    let mut header: Vec<String> = [
+        "weight_lb",
+        "alpha0_deg",
+        "flexion_deg",
+        "equalised",
+        "within_thesis_range",
+        "spread",
+    ]
+    .map(String::from)
+    .to_vec();
+    header.extend(fields_header());
     header.push("objective".into());
     header.push("qp_solves".into());
     let _ = writeln!(s, "{}", header.join(","));
     for r in &t.rows {
         for p in &r.points {
-            let f = &p.fields;
             let mut cells = vec![
                 r.weight_lb.to_string(),
                 r.alpha0_deg.to_string(),
@@ -91,23 +125,261 @@ pub(crate) fn table_csv(t: &Table) -> String {
                 p.within_thesis_range.to_string(),
                 p.spread.to_string(),
             ];
-            for arr in [
-                &f.reaction_fraction[..],
-                &f.activity_psi[..],
-                &f.shear_lb[..],
-                &f.compression_lb[..],
-                &f.net_ligament_tension_lb[..],
-                &f.ligament_strand_tension_lb[..],
-                &f.muscle_moment_inlb[..],
-                &f.ligament_moment_inlb[..],
-                &f.external_moment_inlb[..],
-            ] {
-                cells.extend(arr.iter().map(|v| v.to_string()));
-            }
+            cells.extend(fields_cells(&p.fields));
             cells.push(p.objective.to_string());
             cells.push(p.qp_solves.to_string());
             let _ = writeln!(s, "{}", cells.join(","));
         }
     }
     s
+}
+
+/// One CSV row per point of a scenario run.
+pub(crate) fn run_csv(run: &ScenarioRun) -> String {
+    let mut s = String::new();
+    let mut header: Vec<String> = [
+        "case",
+        "load_lb",
+        "alpha0_deg",
+        "flexion_deg",
+        "p1",
+        "p2",
+        "p3",
+        "p4",
+        "p5",
+        "t_lim_lb",
+        "equalised",
+        "within_thesis_range",
+        "spread",
+    ]
+    .map(String::from)
+    .to_vec();
+    header.extend(fields_header());
+    header.push("objective".into());
+    header.push("qp_solves".into());
+    let _ = writeln!(s, "{}", header.join(","));
+    for p in &run.points {
+        let mut cells = vec![
+            format!("\"{}\"", p.case.replace('"', "'")),
+            p.load_lb.to_string(),
+            p.alpha0_deg.to_string(),
+            p.flexion_deg.to_string(),
+        ];
+        cells.extend(p.weights.iter().map(|w| w.to_string()));
+        cells.push(p.t_lim_lb.map(|t| t.to_string()).unwrap_or_default());
+        cells.push(p.equalised.to_string());
+        cells.push(p.within_thesis_range.to_string());
+        cells.push(p.spread.to_string());
+        cells.extend(fields_cells(&p.fields));
+        cells.push(p.objective.to_string());
+        cells.push(p.qp_solves.to_string());
+        let _ = writeln!(s, "{}", cells.join(","));
+    }
+    s
+}
+
+/// A scenario run as text: the activity of every group and the L5/S1 loads per point.
+pub(crate) fn run_text(run: &ScenarioRun) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: activity (psi) and L5/S1 loads against flexion",
+        run.name
+    );
+    let _ = writeln!(
+        s,
+        "{:>6} {:<16} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>8} {:>8} {:>9} {:>9}",
+        "deg",
+        "case",
+        "ES",
+        "MF",
+        "LD",
+        "QL",
+        "PS",
+        "RA",
+        "OB",
+        "C5 lb",
+        "T5 lb",
+        "LM5 inlb",
+        "RM5 inlb"
+    );
+    for p in &run.points {
+        let k = &p.fields.activity_psi;
+        let _ = writeln!(
+            s,
+            "{:>6} {:<16} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>8.1} {:>8.1} {:>9.1} {:>9.1}",
+            p.flexion_deg,
+            p.case,
+            k[0],
+            k[1],
+            k[2],
+            k[3],
+            k[4],
+            k[5],
+            k[6],
+            p.fields.compression_lb[4],
+            p.fields.net_ligament_tension_lb[4],
+            p.fields.ligament_moment_inlb[4],
+            p.fields.muscle_moment_inlb[4]
+        );
+    }
+    s
+}
+
+/// Figure 8.6 as text: the L1/L2 center of reaction per weight and angle.
+pub(crate) fn fig86_text(f: &Fig86) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "fig-8-6: L1/L2 center of reaction (fraction of the disc depth, + anterior) against flexion"
+    );
+    let _ = write!(s, "{:>8}", "lb");
+    if let Some(c) = f.weights.first() {
+        for p in &c.points {
+            let _ = write!(s, " {:>7}", format!("{} deg", p.flexion_deg));
+        }
+    }
+    let _ = writeln!(s);
+    for c in &f.weights {
+        let _ = write!(s, "{:>8}", c.weight_lb);
+        for p in &c.points {
+            let mark = if p.equalised { "" } else { "*" };
+            let _ = write!(
+                s,
+                " {:>7}",
+                format!("{:+.3}{mark}", p.fields.reaction_fraction[0])
+            );
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s, "(* not equalised)");
+    s
+}
+
+/// One CSV row per point of figure 8.6.
+pub(crate) fn fig86_csv(f: &Fig86) -> String {
+    let mut s = String::from(
+        "weight_lb,alpha0_deg,flexion_deg,equalised,within_thesis_range,l1_reaction_fraction,spread\n",
+    );
+    for c in &f.weights {
+        for p in &c.points {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{}",
+                c.weight_lb,
+                c.alpha0_deg,
+                p.flexion_deg,
+                p.equalised,
+                p.within_thesis_range,
+                p.fields.reaction_fraction[0],
+                p.spread
+            );
+        }
+    }
+    s
+}
+
+/// Plots of Table 8.1's four columns against weight: ours as lines, the thesis's as crosses.
+pub(crate) fn table_plots(t: &Table) -> Result<Vec<(&'static str, String)>, String> {
+    let columns: [(&'static str, &str, fn(&RowResults) -> f64); 4] = [
+        (
+            "table_8_1_c5.svg",
+            "C5, the largest compression at L5/S1 (lb)",
+            |r| r.c5_lb,
+        ),
+        (
+            "table_8_1_l5.svg",
+            "L5, the largest ligament moment at L5/S1 (in-lb)",
+            |r| r.l5_inlb,
+        ),
+        (
+            "table_8_1_m5.svg",
+            "M5, the largest muscle moment at L5/S1 (in-lb)",
+            |r| r.m5_inlb,
+        ),
+        (
+            "table_8_1_activity.svg",
+            "the largest muscle activity (psi)",
+            |r| r.max_activity_psi,
+        ),
+    ];
+    columns
+        .iter()
+        .map(|(file, what, get)| {
+            let chart = Chart {
+                title: format!("Table 8.1: {what}"),
+                x_label: "weight lifted (lb)".into(),
+                y_label: (*what)
+                    .split_once(" (")
+                    .map_or(String::new(), |(_, u)| format!("({u}")),
+                curves: vec![
+                    Curve {
+                        label: "lumbar".into(),
+                        points: t
+                            .rows
+                            .iter()
+                            .map(|r| (r.weight_lb, get(&r.results)))
+                            .collect(),
+                        markers_only: false,
+                    },
+                    Curve {
+                        label: "thesis".into(),
+                        points: t
+                            .rows
+                            .iter()
+                            .map(|r| (r.weight_lb, get(&r.thesis)))
+                            .collect(),
+                        markers_only: true,
+                    },
+                ],
+            };
+            chart.render().map(|svg| (*file, svg))
+        })
+        .collect()
+}
+
+/// A figure's plot: the activity of the groups the thesis plots against flexion.
+pub(crate) fn run_plot(run: &ScenarioRun, title: &str) -> Result<String, String> {
+    let groups = [(0usize, "erector spinae"), (1, "multifidus")];
+    Chart {
+        title: title.to_owned(),
+        x_label: "flexion angle (deg)".into(),
+        y_label: "muscle activity (psi)".into(),
+        curves: groups
+            .iter()
+            .map(|&(g, name)| Curve {
+                label: name.into(),
+                points: run
+                    .points
+                    .iter()
+                    .map(|p| (p.flexion_deg, p.fields.activity_psi[g]))
+                    .collect(),
+                markers_only: false,
+            })
+            .collect(),
+    }
+    .render()
+}
+
+/// Figure 8.6's plot: the L1/L2 center of reaction against flexion, one curve per weight.
+pub(crate) fn fig86_plot(f: &Fig86) -> Result<String, String> {
+    Chart {
+        title: "Figure 8.6: migration of the center of reaction of L1/L2".into(),
+        x_label: "flexion angle (deg)".into(),
+        y_label: "center of reaction (fraction of disc depth, + anterior)".into(),
+        curves: f
+            .weights
+            .iter()
+            .map(|c| Curve {
+                label: format!("{} lb", c.weight_lb),
+                points: c
+                    .points
+                    .iter()
+                    .map(|p| (p.flexion_deg, p.fields.reaction_fraction[0]))
+                    .collect(),
+                markers_only: false,
+            })
+            .collect(),
+    }
+    .render()
 }

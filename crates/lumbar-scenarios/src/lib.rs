@@ -9,9 +9,12 @@
 
 #![warn(clippy::disallowed_methods)]
 
+pub mod calibrate;
 pub mod equalise;
 mod error;
+pub mod figures;
 pub mod response;
+pub mod scenario;
 pub mod table_8_1;
 
 pub use error::ScenarioError;

@@ -1,0 +1,7 @@
+//! Integration tests of lumbar-scenarios: the response problem, Table 8.1 against the thesis,
+//! the figures' shapes.
+#![allow(clippy::unwrap_used)]
+
+mod figures;
+mod response;
+mod table_8_1;
