@@ -1,0 +1,1 @@
+//! Table 8.1 against the thesis (being written).
