@@ -1,0 +1,48 @@
+//! Criterion benchmark of the whole model: one equalised point of Table 8.1 (flex, assemble,
+//! scan and root-find the L1/L2 center of reaction with warm-started QPs), and the whole table
+//! (56 equalised points).
+#![allow(clippy::unwrap_used)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use lumbar_anatomy::Subject;
+use lumbar_geom::{Angle, Pounds};
+use lumbar_scenarios::REFERENCE_SUBJECT;
+use lumbar_scenarios::equalise::{Equalisation, equalise};
+use lumbar_scenarios::response::{PreparedPosture, Responder};
+use lumbar_scenarios::table_8_1;
+use lumbar_statics::Weights;
+
+fn pipeline(c: &mut Criterion) {
+    let subject = Subject::from_toml_str(REFERENCE_SUBJECT).unwrap();
+    let protocol = Equalisation::default();
+    let weights = Weights::new([0.0555, 0.0555, 0.0625, 1.0, 1.0]).unwrap();
+    let mut group = c.benchmark_group("pipeline");
+    group.sample_size(20);
+    group.bench_function("equalised_point_100lb_40deg", |b| {
+        let mut responder = Responder::new();
+        b.iter(|| {
+            let prepared = PreparedPosture::new(
+                &subject,
+                Angle::from_degrees(29.0),
+                Angle::from_degrees(40.0),
+            )
+            .unwrap();
+            equalise(
+                &mut responder,
+                &prepared,
+                Pounds(100.0),
+                &weights,
+                None,
+                &protocol,
+            )
+            .unwrap()
+        })
+    });
+    group.bench_function("table_8_1_56_points", |b| {
+        b.iter(|| table_8_1::run(std::hint::black_box(&subject), &protocol).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, pipeline);
+criterion_main!(benches);
