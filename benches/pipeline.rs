@@ -38,6 +38,54 @@ fn pipeline(c: &mut Criterion) {
             .unwrap()
         })
     });
+    // Where a point's time goes: the posture, its statics terms, and one warm-started solve.
+    group.bench_function("part_flex", |b| {
+        b.iter(|| {
+            lumbar_kinematics::flex(
+                &subject,
+                Angle::from_degrees(29.0),
+                Angle::from_degrees(40.0),
+            )
+            .unwrap()
+        })
+    });
+    group.bench_function("part_prepared_posture", |b| {
+        b.iter(|| {
+            PreparedPosture::new(
+                &subject,
+                Angle::from_degrees(29.0),
+                Angle::from_degrees(40.0),
+            )
+            .unwrap()
+        })
+    });
+    let prepared = PreparedPosture::new(
+        &subject,
+        Angle::from_degrees(29.0),
+        Angle::from_degrees(40.0),
+    )
+    .unwrap();
+    let fractions = lumbar_scenarios::equalise::fractions(-0.2, 0.4);
+    group.bench_function("part_system_and_objective", |b| {
+        b.iter(|| {
+            prepared
+                .system(std::hint::black_box(&fractions), Pounds(100.0))
+                .unwrap()
+                .objective(&weights)
+        })
+    });
+    let system = prepared.system(&fractions, Pounds(100.0)).unwrap();
+    group.bench_function("part_qp_problem_build", |b| {
+        b.iter(|| Responder::problem(std::hint::black_box(&system), &weights, None).unwrap())
+    });
+    group.bench_function("part_respond_warm", |b| {
+        let mut responder = Responder::new();
+        b.iter(|| {
+            responder
+                .solve(std::hint::black_box(&system), &fractions, &weights, None)
+                .unwrap()
+        })
+    });
     group.bench_function("table_8_1_56_points", |b| {
         b.iter(|| table_8_1::run(std::hint::black_box(&subject), &protocol).unwrap())
     });
