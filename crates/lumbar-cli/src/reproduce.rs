@@ -279,9 +279,12 @@ pub(crate) fn fig86_csv(f: &Fig86) -> String {
     s
 }
 
+/// A plotted column of Table 8.1: file name, title, and how to read it from a row.
+type PlotColumn = (&'static str, &'static str, fn(&RowResults) -> f64);
+
 /// Plots of Table 8.1's four columns against weight: ours as lines, the thesis's as crosses.
 pub(crate) fn table_plots(t: &Table) -> Result<Vec<(&'static str, String)>, String> {
-    let columns: [(&'static str, &str, fn(&RowResults) -> f64); 4] = [
+    let columns: [PlotColumn; 4] = [
         (
             "table_8_1_c5.svg",
             "C5, the largest compression at L5/S1 (lb)",
