@@ -61,6 +61,40 @@ def rng(quantity, level=""):
     raise KeyError((quantity, level))
 
 
+# ================================================================ CALIBRATED (issue 6)
+# Six parameters fitted to the 0, 100 and 400 lb rows of Table 8.1 by
+#     lumbar calibrate
+# (lumbar_scenarios::calibrate::calibrate with CalibrationOptions::default(), from the
+# uncalibrated values; the same fit: cargo run --release -p lumbar-scenarios --example
+# calibrate_fit). Each lies in its plausible range (crates/lumbar-scenarios/src/calibrate.rs
+# PARAMETERS gives the ranges and sources; docs/reference-subject.md, "Calibration"). Every
+# one ended at a bound of its range: see docs/validation.md for the fit and its residuals.
+# Set CALIBRATED = None to write the uncalibrated subject.
+CALIBRATION_COMMAND = "lumbar calibrate (lumbar_scenarios::calibrate, CalibrationOptions::default(): Nelder-Mead, 12 relative errors of the 0, 100, 400 lb rows of Table 8.1)"
+CALIBRATED = {
+    # name: (value, lower, upper, source)
+    "hip_anterior_mm": (38.0, 8.0, 38.0, "plausible_ranges.csv hip_centre_rel_L5S1_x (DERIVED)"),
+    "body_mass_kg": (57.2, 57.2, 77.0, "BMI 18.5-24.9 at the ANSUR II stature 1758 mm of plausible_ranges.csv hip_shoulder_length (DERIVED)"),
+    "upper_body_com_anterior_mm": (25.0, -20.0, 25.0, "plausible_ranges.csv upper_body_com_rel_L5S1_x (DERIVED, POORLY CONSTRAINED)"),
+    "upper_body_com_height_mm": (280.0, 200.0, 280.0, "plausible_ranges.csv upper_body_com_rel_L5S1_y (DERIVED)"),
+    "hip_shoulder_length_mm": (480.0, 480.0, 530.0, "plausible_ranges.csv hip_shoulder_length (ANSUR II, SECONDARY)"),
+    "midline_sacral_point_posterior_mm": (54.3, 23.5, 54.3, "spread of the Christophy multifidus sacral origins MF_sacral_P1..P4 in thesis_landmarks_sagittal.csv (ESTIMATE)"),
+}
+SACRAL_LINE_MM = ((-23.5, 12.6), (-54.3, -28.4))  # MF_sacral_P1, MF_sacral_P4 (data frame)
+
+
+def cal(name):
+    v = CALIBRATED[name]
+    assert v[1] <= v[0] <= v[2], name
+    return v[0]
+
+
+def cal_src(name):
+    v = CALIBRATED[name]
+    return f"CALIBRATED ({CALIBRATION_COMMAND}): {name} = {v[0]} (plausible {v[1]}..{v[2]}, {v[3]})"
+# ================================================================ end CALIBRATED
+
+
 # ---------------------------------------------------------------- bodies of the landmarks
 BODY = {}
 for name in ["MedSp_thoracic", "ILsup_1_rib", "ILsup_2_rib", "ILsup_3_rib", "SSsup_ribs", "QL_rib12",
@@ -217,7 +251,7 @@ for l, g, w_i, w_t in zip(LEVELS, gamma, dwi, dwt):
                        f"disc depth: plausible_ranges.csv disc_AP_depth {l} {depth['mean']} mm ({depth['note'].split('.')[0]})"))
 
 # ---------------------------------------------------------------- masses (ESTIMATE: 75 kg male)
-BODY_MASS_KG = 75.0
+BODY_MASS_KG = cal("body_mass_kg") if CALIBRATED else 75.0
 bw_lb = BODY_MASS_KG * LB_PER_KG
 # Segment fractions (Dempster via Winter 2009, body_segment_parameters.csv; Pearsall 1996 for L5).
 THORAX_FRACTION = 0.081 + 0.216 + 2 * 0.050     # head-neck + thorax + two arms
@@ -236,20 +270,23 @@ for k in range(5):
     slices.append((f"L{k+1}_slice_com", cx, cy, frac))
 target = rng("upper_body_com_rel_L5S1_x"), rng("upper_body_com_rel_L5S1_y")
 tx, ty = float(target[0]["mean"]), float(target[1]["mean"])
+if CALIBRATED:
+    tx, ty = cal("upper_body_com_anterior_mm"), cal("upper_body_com_height_mm")
 total_frac = THORAX_FRACTION + sum(s_[3] for s_ in slices)
 thx = (tx * total_frac - sum(s_[1] * s_[3] for s_ in slices)) / THORAX_FRACTION
 thy = (ty * total_frac - sum(s_[2] * s_[3] for s_ in slices)) / THORAX_FRACTION
 
 extra_points = [("thorax_com", "thorax", thx, thy,
+                 (cal_src("upper_body_com_anterior_mm") + "; " + cal_src("upper_body_com_height_mm") + "; placed so that the centre of mass of everything above L5/S1 is there") if CALIBRATED else
                  f"ESTIMATE: placed so that the centre of mass of everything above L5/S1 is at the plausible_ranges.csv upper_body_com_rel_L5S1 mean ({tx:+.0f}, {ty:+.0f}) mm (DERIVED, poorly constrained; calibration candidate)")]
 for name, cx, cy, frac in slices:
     extra_points.append((name, name.split("_")[0], cx, cy,
                          f"ESTIMATE: midpoint of the vertebra's joint centres (T12/L1 from thesis_landmarks_sagittal.csv T12_L1_jc_est) moved {SLICE_ANTERIOR_MM:.0f} mm anterior (Pearsall 1996: trunk CM ~2 cm anterior of the vertebral centroid)"))
 masses = [("head_arms_thorax", "thorax_com", round(THORAX_FRACTION * bw_lb, 3),
-           f"ESTIMATE: body mass {BODY_MASS_KG} kg; Dempster via Winter 2009 head-neck 0.081 + thorax 0.216 + 2 arms 2x0.050 of body mass (body_segment_parameters.csv)")]
+           (cal_src("body_mass_kg") + "; " if CALIBRATED else "") + f"ESTIMATE: body mass {BODY_MASS_KG} kg; Dempster via Winter 2009 head-neck 0.081 + thorax 0.216 + 2 arms 2x0.050 of body mass (body_segment_parameters.csv)")]
 for name, cx, cy, frac in slices:
     masses.append((name.replace("_com", ""), name, round(frac * bw_lb, 3),
-                   f"ESTIMATE: body mass {BODY_MASS_KG} kg; " + ("Dempster abdomen (T12L1-L4L5) 0.139 of body mass shared by L1-L4" if frac != L5_FRACTION else "Pearsall 1996 L5 slice 2.6 % of body mass (plausible_ranges.csv trunk_slice_mass_per_vertebral_level)")))
+                   (cal_src("body_mass_kg") + "; " if CALIBRATED else "") + f"ESTIMATE: body mass {BODY_MASS_KG} kg; " + ("Dempster abdomen (T12L1-L4L5) 0.139 of body mass shared by L1-L4" if frac != L5_FRACTION else "Pearsall 1996 L5 slice 2.6 % of body mass (plausible_ranges.csv trunk_slice_mass_per_vertebral_level)")))
 
 hs = [r for r in ranges if r["quantity"] == "hip_shoulder_length"][0]
 hip_x = rng("hip_centre_rel_L5S1_x")
@@ -266,20 +303,31 @@ w("# Coordinates below have their origin at the L5/S1 joint centre; [frame] give
 w("# centre in the same coordinates, and the loader moves the origin there (appendix A).")
 w("schema = 1")
 w('name = "reference"')
-w('description = "Adult male (75 kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables; see docs/reference-subject.md"')
+if CALIBRATED:
+    w(f'description = "Adult male ({BODY_MASS_KG} kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables, CALIBRATED (lumbar calibrate) to the 0, 100, 400 lb rows of Table 8.1; see docs/reference-subject.md"')
+else:
+    w('description = "Adult male (75 kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables; see docs/reference-subject.md"')
 w("")
 hx, hy = xy(float(hip_x["mean"]), float(hip_y["mean"]))
+if CALIBRATED:
+    hx, hy = xy(cal("hip_anterior_mm"), float(hip_y["mean"]))
 w("[frame]")
 w(f"hip_joint_centre = {{ x_in = {num(hx)}, y_in = {num(hy)} }}")
-w(f"source = {q('plausible_ranges.csv hip_centre_rel_L5S1_x/_y (DERIVED from pelvic tilt 13.5 deg, sacral slope 39.5 deg, pelvic thickness 105 mm): hip ' + hip_x['mean'] + ' mm anterior, ' + hip_y['mean'][1:] + ' mm inferior of L5/S1; calibration candidate')}")
+if CALIBRATED:
+    w(f"source = {q(cal_src('hip_anterior_mm') + '; inferior ' + hip_y['mean'][1:] + ' mm: plausible_ranges.csv hip_centre_rel_L5S1_y (DERIVED), not calibrated')}")
+else:
+  w(f"source = {q('plausible_ranges.csv hip_centre_rel_L5S1_x/_y (DERIVED from pelvic tilt 13.5 deg, sacral slope 39.5 deg, pelvic thickness 105 mm): hip ' + hip_x['mean'] + ' mm anterior, ' + hip_y['mean'][1:] + ' mm inferior of L5/S1; calibration candidate')}")
 w("")
 w("[model]")
 w("reaction_fraction_limit = 1.5")
 w(f"source = {q('thesis ch. 6.2 allows +/-0.4 of the disc size; a reconstructed subject may need more (Table 8.1 search bracket +/-1.5)')}")
 w("")
 w("[load]")
-w(f"hip_shoulder_length_in = {num(round(inch(float(hs['mean'])), 4))}")
-w(f"source = {q('plausible_ranges.csv hip_shoulder_length ' + hs['mean'] + ' mm (ANSUR II males, SECONDARY); the load hangs from the shoulder on the hip-shoulder line, arms vertical')}")
+w(f"hip_shoulder_length_in = {num(round(inch(cal('hip_shoulder_length_mm') if CALIBRATED else float(hs['mean'])), 4))}")
+if CALIBRATED:
+    w(f"source = {q(cal_src('hip_shoulder_length_mm') + '; the load hangs from the shoulder on the hip-shoulder line, arms vertical')}")
+else:
+  w(f"source = {q('plausible_ranges.csv hip_shoulder_length ' + hs['mean'] + ' mm (ANSUR II males, SECONDARY); the load hangs from the shoulder on the hip-shoulder line, arms vertical')}")
 for l, x, y, g, w_i, w_t, d, src in levels_out:
     w("")
     w("[[level]]")
@@ -295,6 +343,12 @@ for name in order:
     r = landmarks[name]
     x, y = xy(float(r["x_rel_L5S1_mm"]), float(r["y_rel_L5S1_mm"]))
     status = "ESTIMATE: " if r["status"] == "estimated" else ""
+    if CALIBRATED and name == "midline_sacrum":
+        post = cal("midline_sacral_point_posterior_mm")
+        (x1, y1), (x2, y2) = SACRAL_LINE_MM
+        t = (-post - x1) / (x2 - x1)
+        x, y = xy(-post, y1 + t * (y2 - y1))
+        status = cal_src("midline_sacral_point_posterior_mm") + " (its height on the line MF_sacral_P1-P4); uncalibrated: "
     w("")
     w("[[point]]")
     w(f'name = "{name}"')

@@ -105,8 +105,9 @@ pub fn equalise(
                 let g = spread_of(&r) - target;
                 Ok(g.is_finite().then_some((g, r)))
             }
-            // A center on a ligament line has no answer; the scan steps over it.
-            Err(ScenarioError::Statics(_)) => Ok(None),
+            // A center on a ligament line has no answer, and at some centers no activities
+            // keep every ligament tension >= 0; the scan steps over both.
+            Err(ScenarioError::Statics(_) | ScenarioError::Infeasible { .. }) => Ok(None),
             Err(e) => Err(e),
         }
     };
