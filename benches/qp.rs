@@ -32,10 +32,12 @@ fn unif(r: &mut StdRng, lo: f64, hi: f64) -> f64 {
     lo + (hi - lo) * r.random::<f64>()
 }
 
-/// The thesis's shape (as in lumbar-qp's tests): 7 activities `K >= 0` (rows), 5 affine rows
-/// `0 <= H K + h <= T_LIM` (17 rows), `G = 2 D'D + diag` from a random 15 x 7 `D`,
-/// `c = 2 D'e`; feasible by construction, `x = 0` often infeasible.
-fn thesis_shape(seed: u64, shift: f64) -> Problem {
+/// The thesis's shape (as in lumbar-qp's tests): 7 activities `K >= 0`, 5 affine rows
+/// `0 <= H K + h <= T_LIM` (10 rows), `G = 2 D'D + diag` from a random 15 x 7 `D`,
+/// `c = 2 D'e`; feasible by construction, `x = 0` often infeasible. `K >= 0` is given as 7
+/// bounds (`as_bounds`, the form lumbar-scenarios uses) or as 7 more rows (17 rows); quadprog
+/// always gets 17 rows, its only form.
+fn thesis_shape(seed: u64, as_bounds: bool) -> Problem {
     let mut r = StdRng::seed_from_u64(seed);
     let n = 7;
     let d: Vec<f64> = (0..15 * n).map(|_| unif(&mut r, -1.0, 1.0)).collect();
@@ -63,11 +65,13 @@ fn thesis_shape(seed: u64, shift: f64) -> Problem {
         .collect();
     let mut rows: Vec<Vec<f64>> = Vec::new();
     let mut lower = Vec::new();
-    for j in 0..n {
-        let mut a = vec![0.0; n];
-        a[j] = 1.0;
-        rows.push(a);
-        lower.push(0.0);
+    if !as_bounds {
+        for j in 0..n {
+            let mut a = vec![0.0; n];
+            a[j] = 1.0;
+            rows.push(a);
+            lower.push(0.0);
+        }
     }
     let mut upper_rows = Vec::new();
     for _ in 0..5 {
@@ -76,27 +80,29 @@ fn thesis_shape(seed: u64, shift: f64) -> Problem {
         let t_star = unif(&mut r, 0.0, tlim);
         let h = t_star - h_row.iter().zip(&k_star).map(|(a, b)| a * b).sum::<f64>();
         rows.push(h_row.clone());
-        lower.push(-h - shift);
-        upper_rows.push((
-            h_row.iter().map(|v| -v).collect::<Vec<f64>>(),
-            h - tlim - shift,
-        ));
+        lower.push(-h);
+        upper_rows.push((h_row.iter().map(|v| -v).collect::<Vec<f64>>(), h - tlim));
     }
     for (a, b) in upper_rows {
         rows.push(a);
         lower.push(b);
     }
     let a = Mat::from_fn(rows.len(), n, |i, j| rows[i][j]);
-    Problem::new(g.as_ref(), ColRef::from_slice(&c))
+    let p = Problem::new(g.as_ref(), ColRef::from_slice(&c))
         .unwrap()
         .with_inequalities(a.as_ref(), ColRef::from_slice(&lower))
-        .unwrap()
+        .unwrap();
+    if as_bounds {
+        p.with_bounds(&[0.0; 7], &[f64::INFINITY; 7]).unwrap()
+    } else {
+        p
+    }
 }
 
 /// A sweep: `steps` nearby problems, the linear term and the row bounds varying slowly, as in
 /// a sweep over flexion angles.
-fn sweep(seed: u64, steps: usize) -> Vec<Problem> {
-    let base = thesis_shape(seed, 0.0);
+fn sweep(seed: u64, steps: usize, as_bounds: bool) -> Vec<Problem> {
+    let base = thesis_shape(seed, as_bounds);
     let c0: Vec<f64> = base.linear().iter().copied().collect();
     let b0: Vec<f64> = base.inequality_lower().iter().copied().collect();
     (0..steps)
@@ -331,14 +337,14 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     s[((s.len() - 1) as f64 * q).round() as usize]
 }
 
-fn ratio_tables() {
+fn thesis_tables(as_bounds: bool) {
     const PROBLEMS: usize = 200;
     const SWEEPS: usize = 40;
     const STEPS: usize = 50;
     let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();
     let (mut ours, mut qp, mut cl, mut iters) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for seed in 0..PROBLEMS as u64 {
-        let p = thesis_shape(seed, 0.0);
+        let p = thesis_shape(seed, as_bounds);
         let mut q = Quadprog::new(&p);
         let c = Clarabel::new(&p);
         assert_eq!(solver.solve(&p).unwrap(), Status::Optimal);
@@ -355,12 +361,22 @@ fn ratio_tables() {
             black_box(c.solve());
         }));
     }
+    if std::env::var_os("LUMBAR_QP_DUMP").is_some() {
+        for i in 0..PROBLEMS {
+            eprintln!("DUMP {} {:.0} {:.0}", iters[i], ours[i], qp[i]);
+        }
+    }
     let ratio =
         |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x / y).collect() };
     let cold_vs_qp = ratio(&ours, &qp);
     let cl_vs_cold = ratio(&cl, &ours);
+    let form = if as_bounds {
+        "K >= 0 as 7 bounds + 10 rows; quadprog gets 17 rows"
+    } else {
+        "K >= 0 as rows: 17 rows"
+    };
     eprintln!(
-        "\n## lumbar-qp ratio harness: {PROBLEMS} thesis-shape problems (7 variables, 17 rows)"
+        "\n## lumbar-qp ratio harness: {PROBLEMS} thesis-shape problems (7 variables; {form})"
     );
     eprintln!("| measure | median | p90 |");
     eprintln!("| --- | --- | --- |");
@@ -402,7 +418,7 @@ fn ratio_tables() {
     let (mut warm_ratio, mut warm_ns, mut warm_it) = (Vec::new(), Vec::new(), Vec::new());
     let mut ws: Vec<ConstraintId> = Vec::with_capacity(16);
     for seed in 0..SWEEPS as u64 {
-        let problems = sweep(10_000 + seed, STEPS);
+        let problems = sweep(10_000 + seed, STEPS, as_bounds);
         let mut qps: Vec<Quadprog> = problems.iter().map(Quadprog::new).collect();
         let mut total_it = 0;
         let t_warm = time_ns(5, 4, || {
@@ -439,7 +455,12 @@ fn ratio_tables() {
         quantile(&warm_ratio, 0.5),
         quantile(&warm_ratio, 0.9)
     );
+}
 
+fn ratio_tables() {
+    thesis_tables(true);
+    thesis_tables(false);
+    let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();
     let mm = maros_meszaros();
     if !mm.is_empty() {
         eprintln!("\n## Maros-Meszaros (cold; each the least of 3 rounds)");
@@ -483,8 +504,8 @@ fn ratio_tables() {
 // ---------------------------------------------------------------- criterion
 
 fn criterion_groups(c: &mut Criterion) {
-    let problems: Vec<Problem> = (0..32).map(|s| thesis_shape(s, 0.0)).collect();
-    let sweep_problems = sweep(20_000, 32);
+    let problems: Vec<Problem> = (0..32).map(|s| thesis_shape(s, true)).collect();
+    let sweep_problems = sweep(20_000, 32, true);
     let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();
     let mut ws: Vec<ConstraintId> = Vec::with_capacity(16);
     {
@@ -563,14 +584,24 @@ fn main() {
     // `LUMBAR_QP_PROFILE=1 cargo bench --bench qp`: only cold solves of the thesis-shape
     // problems for a few seconds, for `perf record`.
     if std::env::var_os("LUMBAR_QP_PROFILE").is_some() {
-        let problems: Vec<Problem> = (0..200).map(|s| thesis_shape(s, 0.0)).collect();
+        let problems: Vec<Problem> = (0..200).map(|s| thesis_shape(s, true)).collect();
         let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();
+        let mut qps: Vec<Quadprog> = problems.iter().map(Quadprog::new).collect();
+        let (mut ours, mut theirs) = (0.0, 0.0);
         let t = Instant::now();
         while t.elapsed() < Duration::from_secs(4) {
+            let t0 = Instant::now();
             for p in &problems {
                 black_box(solver.solve(p).unwrap());
             }
+            ours += t0.elapsed().as_secs_f64();
+            let t0 = Instant::now();
+            for q in qps.iter_mut() {
+                black_box(q.solve());
+            }
+            theirs += t0.elapsed().as_secs_f64();
         }
+        eprintln!("profile: ours / quadprog total time = {:.3}", ours / theirs);
         return;
     }
     ratio_tables();

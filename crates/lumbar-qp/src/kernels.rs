@@ -27,10 +27,14 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
         acc[2] += x[2] * y[2];
         acc[3] += x[3] * y[3];
     }
-    let mut tail = 0.0;
-    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
-        tail += x * y;
-    }
+    // the tail unrolled: at n = 7 it is 3 of the 7 products, and a loop costs more than they do
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    let tail = match (ra, rb) {
+        ([a0, a1, a2], [b0, b1, b2]) => a0 * b0 + a1 * b1 + a2 * b2,
+        ([a0, a1], [b0, b1]) => a0 * b0 + a1 * b1,
+        ([a0], [b0]) => a0 * b0,
+        _ => 0.0,
+    };
     (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
 }
 
@@ -39,6 +43,21 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += alpha * xi;
+    }
+}
+
+/// `out = A v` for `A` stored column-major (`out.len()` rows): one axpy per column.
+#[inline]
+pub(crate) fn matvec_by_col(a: &[f64], v: &[f64], out: &mut [f64]) {
+    let m = out.len();
+    out.fill(0.0);
+    if m == 0 {
+        return;
+    }
+    for (col, &vj) in a.chunks_exact(m).zip(v) {
+        if vj != 0.0 {
+            axpy(vj, col, out);
+        }
     }
 }
 

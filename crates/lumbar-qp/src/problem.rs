@@ -59,9 +59,17 @@ pub struct Problem {
     /// `n x m_E`, column-major: column `i` is the normal of equality row `i`.
     pub(crate) eq_normals: Vec<f64>,
     pub(crate) eq_rhs: Vec<f64>,
+    /// `|a_i|` of each equality row.
+    pub(crate) eq_norms: Vec<f64>,
     /// `n x m_I`, column-major: column `i` is the normal of inequality row `i`.
     pub(crate) ineq_normals: Vec<f64>,
+    /// The same rows `m_I x n` column-major: column `j` holds the coefficients of `x_j` in
+    /// every row, so `A_I v` is `n` contiguous axpys of length `m_I` (SIMD-friendly where the
+    /// `m_I` dot products of length `n = 7` are not).
+    pub(crate) ineq_by_var: Vec<f64>,
     pub(crate) ineq_lower: Vec<f64>,
+    /// `|a_i|` of each inequality row (scales the ratio test and the release rule).
+    pub(crate) ineq_norms: Vec<f64>,
     pub(crate) lower: Vec<f64>,
     pub(crate) upper: Vec<f64>,
 }
@@ -119,6 +127,14 @@ fn transposed(m: MatRef<'_, f64>) -> Vec<f64> {
     (0..rows * n).map(|k| m[(k / n, k % n)]).collect()
 }
 
+/// Euclidean norm of each contiguous column of length `n`.
+fn row_norms(normals: &[f64], n: usize) -> Vec<f64> {
+    normals
+        .chunks_exact(n)
+        .map(|a| a.iter().map(|v| v * v).sum::<f64>().sqrt())
+        .collect()
+}
+
 fn col_to_vec(c: ColRef<'_, f64>) -> Vec<f64> {
     (0..c.nrows()).map(|i| c[i]).collect()
 }
@@ -168,8 +184,11 @@ impl Problem {
             constant: 0.0,
             eq_normals: Vec::new(),
             eq_rhs: Vec::new(),
+            eq_norms: Vec::new(),
             ineq_normals: Vec::new(),
+            ineq_by_var: Vec::new(),
             ineq_lower: Vec::new(),
+            ineq_norms: Vec::new(),
             lower: vec![f64::NEG_INFINITY; n],
             upper: vec![f64::INFINITY; n],
         })
@@ -201,6 +220,7 @@ impl Problem {
         let rhs = col_to_vec(rhs);
         check_finite_vec("equalities.rhs", &rhs)?;
         self.eq_normals = transposed(matrix);
+        self.eq_norms = row_norms(&self.eq_normals, n);
         self.eq_rhs = rhs;
         Ok(self)
     }
@@ -222,6 +242,11 @@ impl Problem {
         let lower = col_to_vec(lower);
         check_finite_vec("inequalities.lower", &lower)?;
         self.ineq_normals = transposed(matrix);
+        self.ineq_norms = row_norms(&self.ineq_normals, n);
+        let rows = matrix.nrows();
+        self.ineq_by_var = (0..rows * n)
+            .map(|k| matrix[(k % rows, k / rows)])
+            .collect();
         self.ineq_lower = lower;
         Ok(self)
     }

@@ -169,6 +169,8 @@ struct Workspace {
     up_idx: Vec<usize>,
     fix_idx: Vec<usize>,
     x_save: Vec<f64>,
+    /// Householder scratch
+    hh: Vec<f64>,
     // kept between solves (see `run`)
     cache_g: Vec<f64>,
     cache_eq: Vec<f64>,
@@ -403,6 +405,7 @@ impl Workspace {
         for v in [
             &mut self.x,
             &mut self.x_save,
+            &mut self.hh,
             &mut self.g,
             &mut self.d,
             &mut self.dk,
@@ -516,21 +519,40 @@ impl Workspace {
     /// inequality-like constraints, and `a = e_s` for the elastic bound).
     fn jt_normal(&mut self, pb: &Problem, k: usize, phase1: bool) {
         let (nd, ld, n) = (self.nd, self.ld, self.n);
-        let elastic = phase1 && !self.is_equality(k);
         let kind = self.kind(k);
-        for c in 0..nd {
-            let col = &self.j[c * ld..c * ld + nd];
-            let mut v = match kind {
-                Kind::Eq(i) => dot(&pb.eq_normals[i * n..i * n + n], &col[..n]),
-                Kind::Ineq(i) => dot(&pb.ineq_normals[i * n..i * n + n], &col[..n]),
-                Kind::Lo(j) => col[j],
-                Kind::Up(j) => -col[j],
-                Kind::Elastic => 0.0,
-            };
-            if elastic || matches!(kind, Kind::Elastic) {
-                v += col[n];
+        let elastic = matches!(kind, Kind::Elastic) || (phase1 && !self.is_equality(k));
+        let e = if elastic { 1.0 } else { 0.0 };
+        let (row, sign, var) = match kind {
+            Kind::Eq(i) => (Some(&pb.eq_normals[i * n..i * n + n]), 0.0, 0),
+            Kind::Ineq(i) => (Some(&pb.ineq_normals[i * n..i * n + n]), 0.0, 0),
+            Kind::Lo(j) => (None, 1.0, j),
+            Kind::Up(j) => (None, -1.0, j),
+            Kind::Elastic => (None, 0.0, 0),
+        };
+        let j = &self.j;
+        let dk = &mut self.dk[..nd];
+        match row {
+            Some(a) if phase1 => {
+                for (c, out) in dk.iter_mut().enumerate() {
+                    let col = &j[c * ld..c * ld + nd];
+                    *out = dot(a, &col[..n]) + e * col[n];
+                }
             }
-            self.dk[c] = v;
+            Some(a) => {
+                for (c, out) in dk.iter_mut().enumerate() {
+                    *out = dot(a, &j[c * ld..c * ld + n]);
+                }
+            }
+            None if phase1 => {
+                for (c, out) in dk.iter_mut().enumerate() {
+                    *out = sign * j[c * ld + var] + e * j[c * ld + n];
+                }
+            }
+            None => {
+                for (c, out) in dk.iter_mut().enumerate() {
+                    *out = sign * j[c * ld + var];
+                }
+            }
         }
     }
 
@@ -545,14 +567,32 @@ impl Workspace {
     /// Adds constraint `k` with `dk = J'a_k` already computed and checked independent.
     fn add_column(&mut self, k: usize) {
         let (nd, ld, t) = (self.nd, self.ld, self.t);
-        for c in ((t + 1)..nd).rev() {
-            let (cs, sn, rr) = givens(self.dk[c - 1], self.dk[c]);
-            self.dk[c - 1] = rr;
-            self.dk[c] = 0.0;
-            if sn != 0.0 {
-                let (a, b) = two_cols(&mut self.j, ld, c - 1, c);
-                rotate(cs, sn, &mut a[..nd], &mut b[..nd]);
+        if nd > t + 1 {
+            // One Householder reflection H = I - beta v v' on columns t..nd of J maps the tail
+            // d2 of J'a_k to alpha e1: 4 nd (nd - t) flops and one square root, where the
+            // nd - t - 1 Givens rotations of the same job cost 6 nd (nd - t) flops and as many
+            // square roots (at n = 7 the two measured the same within noise; the reflection
+            // is kept for larger n). J diag(I, H) still has J'GJ = I.
+            let d2 = &mut self.dk[t..nd];
+            let sigma = d2.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let alpha = if d2[0] >= 0.0 { -sigma } else { sigma };
+            d2[0] -= alpha;
+            let vtv = dot(d2, d2);
+            if vtv > 0.0 {
+                let beta = 2.0 / vtv;
+                let w = &mut self.hh[..nd];
+                w.fill(0.0);
+                for (c, &vc) in d2.iter().enumerate() {
+                    let col = &self.j[(t + c) * ld..(t + c) * ld + nd];
+                    axpy(vc, col, w);
+                }
+                for (c, &vc) in d2.iter().enumerate() {
+                    let col = &mut self.j[(t + c) * ld..(t + c) * ld + nd];
+                    axpy(-beta * vc, w, col);
+                }
             }
+            d2.fill(0.0);
+            d2[0] = alpha;
         }
         self.r[t * ld..t * ld + t + 1].copy_from_slice(&self.dk[..=t]);
         self.w.push(k);
@@ -678,8 +718,10 @@ impl Workspace {
         for (i, a) in pb.eq_normals.chunks_exact(n).enumerate() {
             self.res[i] = dot(a, x) - pb.eq_rhs[i];
         }
-        for (i, a) in pb.ineq_normals.chunks_exact(n).enumerate() {
-            self.res[me + i] = dot(a, x) - pb.ineq_lower[i];
+        let rows = &mut self.res[me..me + mi];
+        kernels::matvec_by_col(&pb.ineq_by_var, x, rows);
+        for (r, b) in rows.iter_mut().zip(&pb.ineq_lower) {
+            *r -= b;
         }
         let (lo, up) = self.res[me + mi..me + mi + 2 * n].split_at_mut(n);
         for j in 0..n {
@@ -754,12 +796,8 @@ impl Workspace {
             }
         }
         if !same_rows {
-            for (i, a) in pb.eq_normals.chunks_exact(n).enumerate() {
-                self.anorm[i] = dot(a, a).sqrt();
-            }
-            for (i, a) in pb.ineq_normals.chunks_exact(n).enumerate() {
-                self.anorm[me + i] = dot(a, a).sqrt();
-            }
+            self.anorm[..me].copy_from_slice(&pb.eq_norms);
+            self.anorm[me..me + mi].copy_from_slice(&pb.ineq_norms);
             self.anorm[me + mi..].fill(1.0);
             resize(&mut self.cache_eq, pb.eq_normals.len(), 0.0);
             self.cache_eq.copy_from_slice(&pb.eq_normals);
@@ -865,15 +903,39 @@ impl Workspace {
         // the point with the least largest violation seen, where phase 1 starts if needed
         let (mut best, mut best_k) = (worst, worst_k);
         self.x_save[..n].copy_from_slice(&self.x[..n]);
-        while worst_k != NOT_IN && self.t < n && self.iterations < st.max_iterations {
+        let mut rounds = 0;
+        while worst_k != NOT_IN && rounds < 3 * n && self.iterations < st.max_iterations {
+            rounds += 1;
+            let k = worst_k;
+            let stuck = self.t == n || {
+                self.jt_normal(pb, k, false);
+                !self.independent(dep)
+            };
+            if stuck {
+                // No room for the violated row: release the member with the most negative
+                // multiplier (it is not in the optimal working set) and move to the minimiser
+                // on the rest. If every multiplier is non-negative, give up: phase 1.
+                self.gradient(pb);
+                self.jt_vec(true);
+                self.multipliers_from_d();
+                let gscale = norm_inf(&self.g[..n]);
+                let Some(q) = self.pick_release(false, gscale, st) else {
+                    break;
+                };
+                self.release(pb, q);
+                self.iterations += 1;
+                self.eqp_point(pb);
+                if !self.x[..n].iter().all(|v| v.is_finite()) {
+                    self.x.fill(0.0);
+                    return Status::NumericalBreakdown;
+                }
+                self.residuals(pb);
+                (worst, worst_k) = self.most_violated(pb, st);
+                continue;
+            }
             // The new minimiser is x + tau z with z = J2 J2'a_k (G-conjugate to the working
             // set, so the rows already in it stay active) and tau = -r_k / |J2'a_k|^2: the
             // primal half of a Goldfarb-Idnani step, O(n^2 + m n) instead of a fresh solve.
-            let k = worst_k;
-            self.jt_normal(pb, k, false);
-            if !self.independent(dep) {
-                break;
-            }
             let (t, ld) = (self.t, self.ld);
             self.p[..n].fill(0.0);
             let mut az = 0.0;
@@ -938,10 +1000,13 @@ impl Workspace {
                 worst_k = k;
             }
         };
-        for i in 0..mi {
-            let k = me + i;
-            if self.pos[k] == NOT_IN {
-                check(k, self.res[k], pb.ineq_lower[i]);
+        let rows = self.res[me..me + mi]
+            .iter()
+            .zip(&self.pos[me..me + mi])
+            .zip(&pb.ineq_lower);
+        for (i, ((&r, &pos), &b)) in rows.enumerate() {
+            if pos == NOT_IN {
+                check(me + i, r, b);
             }
         }
         for &j in &self.lo_idx {
@@ -971,22 +1036,32 @@ impl Workspace {
         let p = &self.p[..n];
         let mut worst = 0.0_f64;
         let mut worst_k = NOT_IN;
+        kernels::matvec_by_col(&pb.ineq_by_var, p, &mut self.ap[me..me + mi]);
+        // zipped slices (no bounds checks) and a select rather than a branch on violation
+        let rows = self.res[me..me + mi]
+            .iter_mut()
+            .zip(&self.ap[me..me + mi])
+            .zip(&self.pos[me..me + mi])
+            .zip(&pb.ineq_lower);
+        for (i, (((r, &az), &pos), &b)) in rows.enumerate() {
+            if pos == NOT_IN {
+                let v = *r + tau * az;
+                *r = v;
+                let score = if v < -ftol * (1.0 + b.abs()) { -v } else { 0.0 };
+                if score > worst {
+                    worst = score;
+                    worst_k = me + i;
+                }
+            } else {
+                *r = 0.0;
+            }
+        }
         let mut check = |k: usize, r: f64, b: f64| {
             if r < -ftol * (1.0 + b.abs()) && -r > worst {
                 worst = -r;
                 worst_k = k;
             }
         };
-        for (i, a) in pb.ineq_normals.chunks_exact(n).enumerate() {
-            let k = me + i;
-            if self.pos[k] == NOT_IN {
-                let r = self.res[k] + tau * dot(a, p);
-                self.res[k] = r;
-                check(k, r, pb.ineq_lower[i]);
-            } else {
-                self.res[k] = 0.0;
-            }
-        }
         for &j in &self.lo_idx {
             let k = me + mi + j;
             if self.pos[k] == NOT_IN {
@@ -1059,14 +1134,12 @@ impl Workspace {
             }
         };
         let p = &self.p[..n];
-        for (i, a) in pb.ineq_normals.chunks_exact(n).enumerate() {
-            let k = me + i;
+        kernels::matvec_by_col(&pb.ineq_by_var, p, &mut self.ap[me..me + mi]);
+        for k in me..me + mi {
             if self.pos[k] != NOT_IN {
                 continue;
             }
-            let apx = dot(a, p);
-            self.ap[k] = apx;
-            consider(k, apx + ps, self.res[k], self.anorm[k], self.skip[k]);
+            consider(k, self.ap[k] + ps, self.res[k], self.anorm[k], self.skip[k]);
         }
         for &j in &self.lo_idx {
             let k = me + mi + j;
