@@ -99,6 +99,28 @@ enum Command {
         #[command(subcommand)]
         what: QpCommand,
     },
+    /// Refit the reference subject's calibrated parameters to Table 8.1's 0, 100 and 400 lb
+    /// rows (within their plausible ranges) and print the parameters, their ranges and the
+    /// residuals on every row.
+    Calibrate {
+        /// The subject to start from (default: the reference subject built into lumbar).
+        #[arg(long)]
+        subject: Option<PathBuf>,
+        /// Objective evaluations allowed (each runs the three calibration rows).
+        #[arg(long = "max-evaluations", default_value_t = 1500)]
+        max_evaluations: usize,
+        /// Widen every plausible range about its middle by this factor, to see what an
+        /// implausible subject would need (1 = the plausible ranges; the report flags the rest).
+        #[arg(
+            long = "range-scale",
+            default_value_t = 1.0,
+            allow_negative_numbers = true
+        )]
+        range_scale: f64,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
     /// Reproduce a result of the thesis's chapter 8.
     Reproduce {
         #[command(subcommand)]
@@ -259,6 +281,24 @@ fn run(cli: Cli) -> Result<(), CliError> {
         } => {
             let s = io::read_subject(&point.subject)?;
             let report = point::solve(&point, &s, activity_psi.as_deref())?;
+            match format {
+                Format::Json => println!("{}", json(&report)),
+                Format::Text => println!("{report}"),
+            }
+        }
+        Command::Calibrate {
+            subject,
+            max_evaluations,
+            range_scale,
+            format,
+        } => {
+            let s = subject_or_reference(subject.as_deref())?;
+            let options = lumbar_scenarios::calibrate::CalibrationOptions {
+                max_evaluations,
+                range_scale,
+                ..Default::default()
+            };
+            let report = lumbar_scenarios::calibrate::calibrate(&s, &options)?;
             match format {
                 Format::Json => println!("{}", json(&report)),
                 Format::Text => println!("{report}"),

@@ -261,3 +261,35 @@ fn reproduce_table_8_1_json_has_the_contract_shape() {
         }
     }
 }
+
+#[test]
+fn calibrate_reports_parameters_ranges_and_residuals() {
+    let v = json(&lumbar(&[
+        "calibrate",
+        "--max-evaluations",
+        "2",
+        "--format",
+        "json",
+    ]));
+    let params = v["parameters"].as_array().unwrap();
+    assert!(
+        !params.is_empty() && params.len() <= 6,
+        "at most six parameters"
+    );
+    for p in params {
+        let (value, range) = (p["value"].as_f64().unwrap(), p["range"].as_array().unwrap());
+        let (lo, hi) = (range[0].as_f64().unwrap(), range[1].as_f64().unwrap());
+        assert!(lo <= value && value <= hi, "{p}");
+        assert!(!p["source"].as_str().unwrap().is_empty());
+    }
+    assert_eq!(v["calibration_rows"].as_array().unwrap().len(), 3);
+    assert_eq!(v["prediction_rows"].as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn calibrate_rejects_a_bad_range_scale() {
+    assert_bad_input(
+        &lumbar(&["calibrate", "--range-scale", "-1"]),
+        "range_scale",
+    );
+}
