@@ -15,6 +15,7 @@ mod error;
 pub mod figures;
 pub mod response;
 pub mod scenario;
+pub mod sweep;
 pub mod table_8_1;
 
 pub use error::ScenarioError;

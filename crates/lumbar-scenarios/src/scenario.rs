@@ -75,8 +75,12 @@ pub struct Scenario {
     pub t_lim_lb: Option<f64>,
     /// The centers of reaction.
     pub reaction: Reaction,
-    /// The cases, run in order.
+    /// The cases, run in order (none if the file has a `[sweep]` section instead).
+    #[serde(default)]
     pub case: Vec<Case>,
+    /// A grid of loads x angles for `lumbar sweep --scenario` (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<crate::sweep::SweepSection>,
 }
 
 impl Scenario {
@@ -90,9 +94,9 @@ impl Scenario {
                 s.schema
             )));
         }
-        if s.case.is_empty() {
+        if s.case.is_empty() && s.sweep.is_none() {
             return Err(ScenarioError::Scenario(
-                "no `[[case]]`: give one at least".into(),
+                "no `[[case]]` and no `[sweep]`: give one at least".into(),
             ));
         }
         for (i, c) in s.case.iter().enumerate() {
