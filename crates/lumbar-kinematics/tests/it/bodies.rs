@@ -48,7 +48,12 @@ fn on_the_reference_subject_both_endplate_rules_agree() {
 fn reference_levels() -> [LevelEdit; 5] {
     let s = reference();
     // File coordinates: the loader moved the origin to the hip; move it back.
-    let hip_in_file = Point2::new(-0.8268, -4.1732);
+    let doc: toml::Table = toml::from_str(crate::common::REFERENCE).unwrap();
+    let hip = &doc["frame"]["hip_joint_centre"];
+    let hip_in_file = Point2::new(
+        hip["x_in"].as_float().unwrap(),
+        hip["y_in"].as_float().unwrap(),
+    );
     Level::ALL.map(|l| {
         let g = &s.levels()[l];
         LevelEdit {
