@@ -566,6 +566,11 @@ impl Workspace {
 
     /// Adds constraint `k` with `dk = J'a_k` already computed and checked independent.
     fn add_column(&mut self, k: usize) {
+        self.add_column_with(k, false);
+    }
+
+    /// As `add_column`; `z_in_p`: `p` holds `z = J2 J2'a_k` (the crash's move).
+    fn add_column_with(&mut self, k: usize, z_in_p: bool) {
         let (nd, ld, t) = (self.nd, self.ld, self.t);
         if nd > t + 1 {
             // One Householder reflection H = I - beta v v' on columns t..nd of J maps the tail
@@ -581,10 +586,17 @@ impl Workspace {
             if vtv > 0.0 {
                 let beta = 2.0 / vtv;
                 let w = &mut self.hh[..nd];
-                w.fill(0.0);
-                for (c, &vc) in d2.iter().enumerate() {
-                    let col = &self.j[(t + c) * ld..(t + c) * ld + nd];
-                    axpy(vc, col, w);
+                if z_in_p {
+                    // w = J2 v = J2 d2 - alpha J[:, t] = z - alpha J[:, t]: the crash already
+                    // has z = J2 d2 in p, which saves (nd - t) axpys
+                    w.copy_from_slice(&self.p[..nd]);
+                    axpy(-alpha, &self.j[t * ld..t * ld + nd], w);
+                } else {
+                    w.fill(0.0);
+                    for (c, &vc) in d2.iter().enumerate() {
+                        let col = &self.j[(t + c) * ld..(t + c) * ld + nd];
+                        axpy(vc, col, w);
+                    }
                 }
                 for (c, &vc) in d2.iter().enumerate() {
                     let col = &mut self.j[(t + c) * ld..(t + c) * ld + nd];
@@ -948,7 +960,7 @@ impl Workspace {
             if !tau.is_finite() {
                 break;
             }
-            self.add_column(k);
+            self.add_column_with(k, true);
             self.iterations += 1;
             (worst, worst_k) = self.crash_move(pb, st, tau);
             if worst_k != NOT_IN && worst < best {
@@ -1037,50 +1049,40 @@ impl Workspace {
         let mut worst = 0.0_f64;
         let mut worst_k = NOT_IN;
         kernels::matvec_by_col(&pb.ineq_by_var, p, &mut self.ap[me..me + mi]);
-        // zipped slices (no bounds checks) and a select rather than a branch on violation
+        // Every row is updated, members of the working set too (their a_i'z is 0 to
+        // rounding, so their residual stays 0 to rounding and never scores as violated):
+        // no branch on membership, zipped slices without bounds checks.
         let rows = self.res[me..me + mi]
             .iter_mut()
             .zip(&self.ap[me..me + mi])
-            .zip(&self.pos[me..me + mi])
             .zip(&pb.ineq_lower);
-        for (i, (((r, &az), &pos), &b)) in rows.enumerate() {
-            if pos == NOT_IN {
-                let v = *r + tau * az;
-                *r = v;
-                let score = if v < -ftol * (1.0 + b.abs()) { -v } else { 0.0 };
-                if score > worst {
-                    worst = score;
-                    worst_k = me + i;
-                }
-            } else {
-                *r = 0.0;
+        for (i, ((r, &az), &b)) in rows.enumerate() {
+            let v = *r + tau * az;
+            *r = v;
+            let score = if v < -ftol * (1.0 + b.abs()) { -v } else { 0.0 };
+            if score > worst {
+                worst = score;
+                worst_k = me + i;
             }
         }
+        // Bound residuals straight from x (exact, and again no branch on membership).
+        let x = &self.x[..n];
         let mut check = |k: usize, r: f64, b: f64| {
-            if r < -ftol * (1.0 + b.abs()) && -r > worst {
-                worst = -r;
+            let score = if r < -ftol * (1.0 + b.abs()) { -r } else { 0.0 };
+            if score > worst {
+                worst = score;
                 worst_k = k;
             }
         };
         for &j in &self.lo_idx {
-            let k = me + mi + j;
-            if self.pos[k] == NOT_IN {
-                let r = self.res[k] + tau * p[j];
-                self.res[k] = r;
-                check(k, r, pb.lower[j]);
-            } else {
-                self.res[k] = 0.0;
-            }
+            let r = x[j] - pb.lower[j];
+            self.res[me + mi + j] = r;
+            check(me + mi + j, r, pb.lower[j]);
         }
         for &j in &self.up_idx {
-            let k = me + mi + n + j;
-            if self.pos[k] == NOT_IN {
-                let r = self.res[k] - tau * p[j];
-                self.res[k] = r;
-                check(k, r, pb.upper[j]);
-            } else {
-                self.res[k] = 0.0;
-            }
+            let r = pb.upper[j] - x[j];
+            self.res[me + mi + n + j] = r;
+            check(me + mi + n + j, r, pb.upper[j]);
         }
         (worst, worst_k)
     }
