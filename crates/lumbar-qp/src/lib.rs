@@ -28,7 +28,7 @@
 //!   checks, at the cost of one factorisation, whether it is still optimal.
 //! * Bad input is a [`QpError`]; infeasibility, a non-positive-definite `G` and the iteration
 //!   limit are outcomes ([`Status`], [`Outcome`]).
-//! * Problems and reports are saved and replayed as JSON or TOML: [`file`].
+//! * Problems and reports are saved and replayed as JSON or TOML: [`mod@file`].
 //!
 //! ```
 //! use lumbar_qp::{ActiveSetSolver, ConstraintId, Problem, Settings, Status};
