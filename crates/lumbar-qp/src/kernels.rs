@@ -116,7 +116,8 @@ pub(crate) fn cholesky_scratch(n: usize) -> StackReq {
 /// Factorises `G = L L'` and writes `J = L^-T` (upper triangular) into `j` (column-major,
 /// `n x n`). `l` is scratch of `n * n` entries holding `G` on entry (only the lower triangle is
 /// read). A pivot below `tiny * max_i G_ii` (or not finite) means `G` is not (numerically)
-/// positive definite.
+/// positive definite. On return `l` holds `L` on the generic paths and is unspecified on the
+/// fixed-size one (callers use `J` only).
 pub(crate) fn cholesky_inverse(
     l: &mut [f64],
     j: &mut [f64],
@@ -164,6 +165,17 @@ pub(crate) fn cholesky_inverse(
         );
         return Ok(());
     }
+    match n {
+        1 => return cholesky_inverse_fixed::<1>(l, j, threshold),
+        2 => return cholesky_inverse_fixed::<2>(l, j, threshold),
+        3 => return cholesky_inverse_fixed::<3>(l, j, threshold),
+        4 => return cholesky_inverse_fixed::<4>(l, j, threshold),
+        5 => return cholesky_inverse_fixed::<5>(l, j, threshold),
+        6 => return cholesky_inverse_fixed::<6>(l, j, threshold),
+        7 => return cholesky_inverse_fixed::<7>(l, j, threshold),
+        8 => return cholesky_inverse_fixed::<8>(l, j, threshold),
+        _ => {}
+    }
     // Left-looking Cholesky by columns: column k of L is contiguous.
     for k in 0..n {
         for p in 0..k {
@@ -197,6 +209,52 @@ pub(crate) fn cholesky_inverse(
             let s = dot(&li[i + 1..=k], &jc[i + 1..=k]);
             jc[i] = (rhs - s) / li[i];
         }
+    }
+    Ok(())
+}
+
+/// The same two steps on fixed-size arrays for `n = N <= 8`: no bounds checks, loops the
+/// compiler unrolls. The thesis's 7x7 set-up is the one cubic step of a cold solve.
+fn cholesky_inverse_fixed<const N: usize>(
+    l: &mut [f64],
+    j: &mut [f64],
+    threshold: f64,
+) -> Result<(), NotPositiveDefinite> {
+    let mut a = [[0.0_f64; N]; N]; // a[column][row]
+    for (c, col) in a.iter_mut().enumerate() {
+        col.copy_from_slice(&l[c * N..c * N + N]);
+    }
+    for k in 0..N {
+        for p in 0..k {
+            let lkp = a[p][k];
+            for i in k..N {
+                a[k][i] -= lkp * a[p][i];
+            }
+        }
+        let d = a[k][k];
+        if !(d.is_finite() && d > threshold) {
+            return Err(NotPositiveDefinite { pivot: k, value: d });
+        }
+        let s = d.sqrt();
+        let inv = 1.0 / s;
+        a[k][k] = s;
+        for i in (k + 1)..N {
+            a[k][i] *= inv;
+        }
+    }
+    let mut jm = [[0.0_f64; N]; N]; // jm[column][row], upper triangular
+    for k in 0..N {
+        for i in (0..=k).rev() {
+            let mut s = if i == k { 1.0 } else { 0.0 };
+            for m in (i + 1)..=k {
+                s -= a[i][m] * jm[k][m];
+            }
+            jm[k][i] = s / a[i][i];
+        }
+    }
+    // L itself is not needed after this (the caller keeps J only); write J back.
+    for c in 0..N {
+        j[c * N..c * N + N].copy_from_slice(&jm[c]);
     }
     Ok(())
 }
@@ -256,7 +314,9 @@ mod tests {
 
     #[test]
     fn inverse_factor_whitens_the_hessian_by_hand_and_by_faer() {
-        check_inverse(7);
+        for n in [1, 2, 7, 8, 9, 13] {
+            check_inverse(n); // fixed-size kernels up to 8, the generic loops above
+        }
         check_inverse(FAER_MIN_DIM + 3);
     }
 
