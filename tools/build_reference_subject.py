@@ -68,19 +68,22 @@ def rng(quantity, level=""):
 # uncalibrated values; the same fit: cargo run --release -p lumbar-scenarios --example
 # calibrate_fit). Each lies in its plausible range (crates/lumbar-scenarios/src/calibrate.rs
 # PARAMETERS gives the ranges and sources; docs/reference-subject.md, "Calibration"). Every
-# one ended at a bound of its range: see docs/validation.md for the fit and its residuals.
-# Set CALIBRATED = None to write the uncalibrated subject.
+# one ended at a bound of its range (Table 8.1 is nearly insensitive to the hip: 23.0% at 8 mm,
+# 23.5% at 38 mm): see docs/validation.md for the fit and its residuals.
+# `--uncalibrated PATH` writes the uncalibrated subject (CALIBRATED = None) to PATH instead.
 CALIBRATION_COMMAND = "lumbar calibrate (lumbar_scenarios::calibrate, CalibrationOptions::default(): Nelder-Mead, 12 relative errors of the 0, 100, 400 lb rows of Table 8.1)"
 CALIBRATED = {
-    # name: (value, lower, upper, source)
-    "hip_anterior_mm": (38.0, 8.0, 38.0, "plausible_ranges.csv hip_centre_rel_L5S1_x (DERIVED)"),
-    "body_mass_kg": (57.2, 57.2, 77.0, "BMI 18.5-24.9 at the ANSUR II stature 1758 mm of plausible_ranges.csv hip_shoulder_length (DERIVED)"),
+    # name: (value, lower, upper, source of the range)
+    "hip_anterior_mm": (8.0, 8.0, 38.0, "plausible_ranges.csv hip_centre_rel_L5S1_x (DERIVED)"),
+    "body_mass_kg": (77.0, 57.2, 77.0, "BMI 18.5-24.9 at the ANSUR II stature 1758 mm of plausible_ranges.csv hip_shoulder_length (DERIVED)"),
     "upper_body_com_anterior_mm": (25.0, -20.0, 25.0, "plausible_ranges.csv upper_body_com_rel_L5S1_x (DERIVED, POORLY CONSTRAINED)"),
     "upper_body_com_height_mm": (280.0, 200.0, 280.0, "plausible_ranges.csv upper_body_com_rel_L5S1_y (DERIVED)"),
-    "hip_shoulder_length_mm": (480.0, 480.0, 530.0, "plausible_ranges.csv hip_shoulder_length (ANSUR II, SECONDARY)"),
     "midline_sacral_point_posterior_mm": (54.3, 23.5, 54.3, "spread of the Christophy multifidus sacral origins MF_sacral_P1..P4 in thesis_landmarks_sagittal.csv (ESTIMATE)"),
+    "spinous_tip_offset_mm": (25.0, 15.0, 25.0, "plausible_ranges.csv SSL_lever_arm method: tip 15-25 mm beyond the Christophy spinous attachments (ESTIMATE)"),
 }
 SACRAL_LINE_MM = ((-23.5, 12.6), (-54.3, -28.4))  # MF_sacral_P1, MF_sacral_P4 (data frame)
+if "--uncalibrated" in sys.argv:
+    CALIBRATED = None
 
 
 def cal(name):
@@ -323,11 +326,8 @@ w("reaction_fraction_limit = 1.5")
 w(f"source = {q('thesis ch. 6.2 allows +/-0.4 of the disc size; a reconstructed subject may need more (Table 8.1 search bracket +/-1.5)')}")
 w("")
 w("[load]")
-w(f"hip_shoulder_length_in = {num(round(inch(cal('hip_shoulder_length_mm') if CALIBRATED else float(hs['mean'])), 4))}")
-if CALIBRATED:
-    w(f"source = {q(cal_src('hip_shoulder_length_mm') + '; the load hangs from the shoulder on the hip-shoulder line, arms vertical')}")
-else:
-  w(f"source = {q('plausible_ranges.csv hip_shoulder_length ' + hs['mean'] + ' mm (ANSUR II males, SECONDARY); the load hangs from the shoulder on the hip-shoulder line, arms vertical')}")
+w(f"hip_shoulder_length_in = {num(round(inch(float(hs['mean'])), 4))}")
+w(f"source = {q('plausible_ranges.csv hip_shoulder_length ' + hs['mean'] + ' mm (ANSUR II males, SECONDARY); the load hangs from the shoulder on the hip-shoulder line, arms vertical' + ('; not calibrated (the best-backed of the candidates)' if CALIBRATED else ''))}")
 for l, x, y, g, w_i, w_t, d, src in levels_out:
     w("")
     w("[[level]]")
@@ -343,6 +343,18 @@ for name in order:
     r = landmarks[name]
     x, y = xy(float(r["x_rel_L5S1_mm"]), float(r["y_rel_L5S1_mm"]))
     status = "ESTIMATE: " if r["status"] == "estimated" else ""
+    if CALIBRATED and name.endswith("_SP_tip_est"):
+        # L1..L5: the calibrated offset behind the multifidus spinous insertion, same height;
+        # T11, T12 move with L1's tip (the data's tips are the insertions + 15 mm).
+        off = cal("spinous_tip_offset_mm")
+        if name.startswith("L"):
+            mf = landmarks[name.replace("SP_tip_est", "SP_MF")]
+            x, y = xy(float(mf["x_rel_L5S1_mm"]) - off, float(r["y_rel_L5S1_mm"]))
+        else:
+            l1, l1mf = landmarks["L1_SP_tip_est"], landmarks["L1_SP_MF"]
+            shift = (float(l1mf["x_rel_L5S1_mm"]) - off) - float(l1["x_rel_L5S1_mm"])
+            x, y = xy(float(r["x_rel_L5S1_mm"]) + shift, float(r["y_rel_L5S1_mm"]))
+        status = cal_src("spinous_tip_offset_mm") + "; uncalibrated: ESTIMATE: "
     if CALIBRATED and name == "midline_sacrum":
         post = cal("midline_sacral_point_posterior_mm")
         (x1, y1), (x2, y2) = SACRAL_LINE_MM
@@ -400,10 +412,16 @@ for name, frm, to, lv in ligament:
     w(f'from = "{frm}"')
     w(f'to = "{to}"')
     w("levels = [" + ", ".join(f'"{x}"' for x in lv) + "]")
-    w(f"source = {q('ESTIMATE: ends from ' + STRAND_CSV + ' row ' + name + ' (spinous tips = Christophy multifidus insertions moved 15 mm posterior)')}")
+    tips = f"spinous tips = Christophy multifidus insertions moved {cal('spinous_tip_offset_mm') if CALIBRATED else 15} mm posterior" + (", CALIBRATED" if CALIBRATED else "")
+    sac = "; sacral point CALIBRATED" if CALIBRATED and name in ("ML3", "ML4", "ML5") else ""
+    w(f"source = {q('ESTIMATE: ends from ' + STRAND_CSV + ' row ' + name + ' (' + tips + sac + ')')}")
 text = "\n".join(out) + "\n"
 
-if "--check" in sys.argv:
+if "--uncalibrated" in sys.argv:
+    path = pathlib.Path(sys.argv[sys.argv.index("--uncalibrated") + 1])
+    path.write_text(text)
+    print(f"wrote the uncalibrated subject to {path}")
+elif "--check" in sys.argv:
     if OUT.read_text() != text:
         sys.exit(f"{OUT} differs from what {__file__} writes; rerun it")
     print("reference.toml is up to date")

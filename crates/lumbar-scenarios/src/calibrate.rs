@@ -8,7 +8,9 @@
 //!
 //! The objective is the sum of squares of the twelve relative errors `ours / thesis - 1`
 //! (C5, L5, M5 and the maximum activity of each calibration row), that is the square of their
-//! RMS; a point the equalisation cannot equalise adds a fixed penalty. The optimiser is a
+//! RMS; a row with a point the equalisation cannot equalise adds a fixed penalty, and a row's
+//! maxima are taken over its equalised points ([`equalised_results`]). The equalisation is
+//! [`Equalisation::within_disc`]: the thesis's centers of reaction lie in the disc. The optimiser is a
 //! deterministic Nelder-Mead on the box mapped to the unit cube and then through
 //! `x = (1 - cos(pi u)) / 2` (any `u` maps into the box, so the simplex is never clamped),
 //! restarted from its best point until it stops improving.
@@ -26,16 +28,42 @@ use serde::Serialize;
 use crate::equalise::Equalisation;
 use crate::error::ScenarioError;
 use crate::response::Responder;
-use crate::table_8_1::{RowResults, ThesisRow, run_row, thesis_rows};
+use crate::table_8_1::{
+    RowResults, TablePoint, TableRow, ThesisRow, row_results, run_row, thesis_rows,
+};
 
 const MM_PER_IN: f64 = 25.4;
 
-/// One calibrated parameter: its meaning, range and source.
+/// What a parameter moves in the subject.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize)]
+pub enum Knob {
+    /// The hip joint centre's anterior distance from the L5/S1 joint centre (mm).
+    HipAnterior,
+    /// The hip joint centre's distance below the L5/S1 joint centre (mm).
+    HipInferior,
+    /// The body mass (kg): every mass scales with it.
+    BodyMass,
+    /// The anterior offset of the centre of mass above L5/S1 from L5/S1 (mm), set by moving the
+    /// thorax's centre of mass.
+    UpperBodyComAnterior,
+    /// The height of the centre of mass above L5/S1 over L5/S1 (mm), likewise.
+    UpperBodyComHeight,
+    /// The hip-shoulder length (mm).
+    HipShoulderLength,
+    /// The midline ligament's sacral point, mm posterior of L5/S1 on the dorsal-sacrum line.
+    MidlineSacralPoint,
+    /// The spinous tips' offset behind the multifidus spinous insertions (mm).
+    SpinousTipOffset,
+}
+
+/// One calibration parameter: what it moves, its range and source.
 #[derive(Copy, Clone, Debug, PartialEq, Serialize)]
 pub struct ParameterSpec {
+    /// What it moves.
+    pub knob: Knob,
     /// Name, with its unit.
     pub name: &'static str,
-    /// Unit of `value`, `lower`, `upper`.
+    /// Unit of `uncalibrated`, `lower`, `upper`.
     pub unit: &'static str,
     /// What it is, in the frame of `shared/data/anatomy` (mm, +x anterior, +y superior, origin
     /// at the L5/S1 joint centre) where it is a coordinate.
@@ -50,76 +78,141 @@ pub struct ParameterSpec {
     pub source: &'static str,
 }
 
-/// The parameters, in the order of `values` in [`apply`].
+/// Candidate: hip_anterior_mm.
+pub const HIP_ANTERIOR_MM: ParameterSpec = ParameterSpec {
+    knob: Knob::HipAnterior,
+    name: "hip_anterior_mm",
+    unit: "mm",
+    meaning: "hip joint centre anterior of the L5/S1 joint centre, upright",
+    uncalibrated: 21.0,
+    lower: 8.0,
+    upper: 38.0,
+    source: "plausible_ranges.csv hip_centre_rel_L5S1_x: 21, 8 to 38 mm (DERIVED from \
+             Mac-Thiong 2011 pelvic tilt and sacral slope, pelvic thickness 95-120 mm)",
+};
+
+/// Candidate: body_mass_kg.
+pub const BODY_MASS_KG: ParameterSpec = ParameterSpec {
+    knob: Knob::BodyMass,
+    name: "body_mass_kg",
+    unit: "kg",
+    meaning: "body mass; every mass above L5/S1 scales with it (Dempster and Pearsall \
+              fractions unchanged)",
+    uncalibrated: 75.0,
+    lower: 57.2,
+    upper: 77.0,
+    source: "plausible_ranges.csv hip_shoulder_length row's population (ANSUR II males, \
+             BMI 18.5-24.9, stature 1758 mm): BMI 18.5-24.9 at 1.758 m is 57.2-77.0 kg \
+             (DERIVED here; the 75 kg of the uncalibrated subject is an ESTIMATE)",
+};
+
+/// Candidate: upper_body_com_anterior_mm.
+pub const UPPER_BODY_COM_ANTERIOR_MM: ParameterSpec = ParameterSpec {
+    knob: Knob::UpperBodyComAnterior,
+    name: "upper_body_com_anterior_mm",
+    unit: "mm",
+    meaning: "centre of mass of everything above L5/S1 anterior of the L5/S1 joint centre, \
+              upright (moves the thorax centre of mass)",
+    uncalibrated: 10.0,
+    lower: -20.0,
+    upper: 25.0,
+    source: "plausible_ranges.csv upper_body_com_rel_L5S1_x: 10, -20 to +25 mm (DERIVED, \
+             POORLY CONSTRAINED, sign disputed)",
+};
+
+/// Candidate: upper_body_com_height_mm.
+pub const UPPER_BODY_COM_HEIGHT_MM: ParameterSpec = ParameterSpec {
+    knob: Knob::UpperBodyComHeight,
+    name: "upper_body_com_height_mm",
+    unit: "mm",
+    meaning: "centre of mass of everything above L5/S1 above the L5/S1 joint centre, upright \
+              (moves the thorax centre of mass)",
+    uncalibrated: 240.0,
+    lower: 200.0,
+    upper: 280.0,
+    source: "plausible_ranges.csv upper_body_com_rel_L5S1_y: 240, 200-280 mm (DERIVED from \
+             de Leva 1996 and Christophy 2012)",
+};
+
+/// Candidate: hip_shoulder_length_mm.
+pub const HIP_SHOULDER_LENGTH_MM: ParameterSpec = ParameterSpec {
+    knob: Knob::HipShoulderLength,
+    name: "hip_shoulder_length_mm",
+    unit: "mm",
+    meaning: "hip joint centre to shoulder along the hip-shoulder line (where the load hangs)",
+    uncalibrated: 493.0,
+    lower: 480.0,
+    upper: 530.0,
+    source: "plausible_ranges.csv hip_shoulder_length: 493, 480-530 mm (ANSUR II males, \
+             SECONDARY; 530 is acromial minus trochanterion height)",
+};
+
+/// Candidate: midline_sacral_point_posterior_mm.
+pub const MIDLINE_SACRAL_POINT_POSTERIOR_MM: ParameterSpec = ParameterSpec {
+    knob: Knob::MidlineSacralPoint,
+    name: "midline_sacral_point_posterior_mm",
+    unit: "mm",
+    meaning: "the midline ligament's sacral attachment, posterior of the L5/S1 joint centre, \
+              on the dorsal sacrum (the line through the Christophy multifidus sacral \
+              origins MF_sacral_P1 and MF_sacral_P4; its height follows that line)",
+    uncalibrated: 33.9,
+    lower: 23.5,
+    upper: 54.3,
+    source: "thesis_landmarks_sagittal.csv: the spread of the Christophy 2012 multifidus \
+             sacral origins along the dorsal sacrum, MF_sacral_P1 (23.5 mm posterior) to \
+             MF_sacral_P4 (54.3 mm); the uncalibrated midline_sacrum (33.9 mm) is their \
+             mean (derived). Lumbar_C_210 has no ligaments: an ESTIMATE",
+};
+
+/// Candidate: hip_inferior_mm.
+pub const HIP_INFERIOR_MM: ParameterSpec = ParameterSpec {
+    knob: Knob::HipInferior,
+    name: "hip_inferior_mm",
+    unit: "mm",
+    meaning: "hip joint centre below the L5/S1 joint centre, upright",
+    uncalibrated: 106.0,
+    lower: 93.0,
+    upper: 123.0,
+    source: "plausible_ranges.csv hip_centre_rel_L5S1_y: -106, -93 to -123 mm (DERIVED from \
+             Mac-Thiong 2011 pelvic tilt and sacral slope, pelvic thickness 95-120 mm)",
+};
+
+/// Candidate: spinous_tip_offset_mm.
+pub const SPINOUS_TIP_OFFSET_MM: ParameterSpec = ParameterSpec {
+    knob: Knob::SpinousTipOffset,
+    name: "spinous_tip_offset_mm",
+    unit: "mm",
+    meaning: "the L1-L5 spinous tips (midline ligament, fascia and latissimus attachments) \
+              posterior of the Christophy multifidus spinous insertions L1..L5_SP_MF, at the \
+              same height; the T11 and T12 tips move with L1's",
+    uncalibrated: 15.0,
+    lower: 15.0,
+    upper: 25.0,
+    source: "plausible_ranges.csv SSL_lever_arm, method: spinous tip ~15-25 mm beyond the \
+             Christophy spinous attachment points (ESTIMATE, POORLY CONSTRAINED; the SSL lever \
+             arm 50-75 mm it gives is checked in docs/validation.md)",
+};
+
+/// Every candidate examined (issue 6's list); [`PARAMETERS`] are the six calibrated.
+pub const CANDIDATES: [ParameterSpec; 8] = [
+    HIP_ANTERIOR_MM,
+    HIP_INFERIOR_MM,
+    BODY_MASS_KG,
+    UPPER_BODY_COM_ANTERIOR_MM,
+    UPPER_BODY_COM_HEIGHT_MM,
+    HIP_SHOULDER_LENGTH_MM,
+    MIDLINE_SACRAL_POINT_POSTERIOR_MM,
+    SPINOUS_TIP_OFFSET_MM,
+];
+
+/// The calibrated parameters, in the order of `values` in [`apply`].
 pub const PARAMETERS: [ParameterSpec; 6] = [
-    ParameterSpec {
-        name: "hip_anterior_mm",
-        unit: "mm",
-        meaning: "hip joint centre anterior of the L5/S1 joint centre, upright",
-        uncalibrated: 21.0,
-        lower: 8.0,
-        upper: 38.0,
-        source: "plausible_ranges.csv hip_centre_rel_L5S1_x: 21, 8 to 38 mm (DERIVED from \
-                 Mac-Thiong 2011 pelvic tilt and sacral slope, pelvic thickness 95-120 mm)",
-    },
-    ParameterSpec {
-        name: "body_mass_kg",
-        unit: "kg",
-        meaning: "body mass; every mass above L5/S1 scales with it (Dempster and Pearsall \
-                  fractions unchanged)",
-        uncalibrated: 75.0,
-        lower: 57.2,
-        upper: 77.0,
-        source: "plausible_ranges.csv hip_shoulder_length row's population (ANSUR II males, \
-                 BMI 18.5-24.9, stature 1758 mm): BMI 18.5-24.9 at 1.758 m is 57.2-77.0 kg \
-                 (DERIVED here; the 75 kg of the uncalibrated subject is an ESTIMATE)",
-    },
-    ParameterSpec {
-        name: "upper_body_com_anterior_mm",
-        unit: "mm",
-        meaning: "centre of mass of everything above L5/S1 anterior of the L5/S1 joint centre, \
-                  upright (moves the thorax centre of mass)",
-        uncalibrated: 10.0,
-        lower: -20.0,
-        upper: 25.0,
-        source: "plausible_ranges.csv upper_body_com_rel_L5S1_x: 10, -20 to +25 mm (DERIVED, \
-                 POORLY CONSTRAINED, sign disputed)",
-    },
-    ParameterSpec {
-        name: "upper_body_com_height_mm",
-        unit: "mm",
-        meaning: "centre of mass of everything above L5/S1 above the L5/S1 joint centre, upright \
-                  (moves the thorax centre of mass)",
-        uncalibrated: 240.0,
-        lower: 200.0,
-        upper: 280.0,
-        source: "plausible_ranges.csv upper_body_com_rel_L5S1_y: 240, 200-280 mm (DERIVED from \
-                 de Leva 1996 and Christophy 2012)",
-    },
-    ParameterSpec {
-        name: "hip_shoulder_length_mm",
-        unit: "mm",
-        meaning: "hip joint centre to shoulder along the hip-shoulder line (where the load hangs)",
-        uncalibrated: 493.0,
-        lower: 480.0,
-        upper: 530.0,
-        source: "plausible_ranges.csv hip_shoulder_length: 493, 480-530 mm (ANSUR II males, \
-                 SECONDARY; 530 is acromial minus trochanterion height)",
-    },
-    ParameterSpec {
-        name: "midline_sacral_point_posterior_mm",
-        unit: "mm",
-        meaning: "the midline ligament's sacral attachment, posterior of the L5/S1 joint centre, \
-                  on the dorsal sacrum (the line through the Christophy multifidus sacral \
-                  origins MF_sacral_P1 and MF_sacral_P4; its height follows that line)",
-        uncalibrated: 33.9,
-        lower: 23.5,
-        upper: 54.3,
-        source: "thesis_landmarks_sagittal.csv: the spread of the Christophy 2012 multifidus \
-                 sacral origins along the dorsal sacrum, MF_sacral_P1 (23.5 mm posterior) to \
-                 MF_sacral_P4 (54.3 mm); the uncalibrated midline_sacrum (33.9 mm) is their \
-                 mean (derived). Lumbar_C_210 has no ligaments: an ESTIMATE",
-    },
+    HIP_ANTERIOR_MM,
+    BODY_MASS_KG,
+    UPPER_BODY_COM_ANTERIOR_MM,
+    UPPER_BODY_COM_HEIGHT_MM,
+    MIDLINE_SACRAL_POINT_POSTERIOR_MM,
+    SPINOUS_TIP_OFFSET_MM,
 ];
 
 /// The dorsal-sacrum line the midline ligament's sacral point moves on (data frame, mm,
@@ -128,14 +221,10 @@ const SACRAL_LINE_MM: [(f64, f64); 2] = [(-23.5, 12.6), (-54.3, -28.4)];
 
 /// The values recorded in the calibrated reference subject (`fixtures/subjects/reference.toml`,
 /// written by `tools/build_reference_subject.py`'s CALIBRATED section), in the order of
-/// [`PARAMETERS`]: the result of [`calibrate`] with [`CalibrationOptions::default`], rounded to
-/// 0.01 (every one lies at a bound of its range; docs/validation.md).
-pub const CALIBRATED_VALUES: [f64; 6] = [38.0, 57.2, 25.0, 280.0, 480.0, 54.3];
-
-/// The hip joint centre below the L5/S1 joint centre (mm), not calibrated:
-/// plausible_ranges.csv hip_centre_rel_L5S1_y (DERIVED, -106 mm). Table 8.1 is insensitive to
-/// it (examples/calibration_sensitivity.rs).
-pub const HIP_INFERIOR_MM: f64 = 106.0;
+/// [`PARAMETERS`]: the result of [`calibrate`] with [`CalibrationOptions::default`] from the
+/// uncalibrated subject, rounded to 0.01 (all six lie at a bound of their ranges;
+/// docs/validation.md).
+pub const CALIBRATED_VALUES: [f64; 6] = [8.0, 77.0, 25.0, 280.0, 54.3, 25.0];
 
 /// The uncalibrated reference subject's body mass, kg.
 pub const UNCALIBRATED_BODY_MASS_KG: f64 = 75.0;
@@ -172,40 +261,51 @@ fn get(d: &SubjectDraft, name: &str) -> Result<Point2, ScenarioError> {
 }
 
 /// The reference subject with the calibrated parameters set to `values` (in the order and
-/// units of [`PARAMETERS`]). The base must have the reference subject's named points and
-/// masses (`thorax_com`, `midline_sacrum`, the masses' points).
+/// units of [`PARAMETERS`]); every value must lie in its plausible range. The base must have
+/// the reference subject's named points and masses (`thorax_com`, `midline_sacrum`,
+/// `L1..L5_SP_MF`, `L1..L5_SP_tip_est`, mass `head_arms_thorax`).
 pub fn apply(base: &Subject, values: &[f64]) -> Result<Subject, ScenarioError> {
-    for (v, p) in values.iter().zip(&PARAMETERS) {
-        if !(p.lower..=p.upper).contains(v) {
-            return Err(bad(format!(
-                "{} = {v} {} lies outside its plausible range {}..{}",
-                p.name, p.unit, p.lower, p.upper
-            )));
-        }
-    }
-    apply_unchecked(base, values)
+    apply_set(base, &PARAMETERS, values, true)
 }
 
 /// [`apply`] without the range check: for exploring what a fit outside the plausible ranges
 /// would need (never a calibration result).
 pub fn apply_unchecked(base: &Subject, values: &[f64]) -> Result<Subject, ScenarioError> {
-    if values.len() != PARAMETERS.len() {
+    apply_set(base, &PARAMETERS, values, false)
+}
+
+/// [`apply`] for any set of candidate parameters (each knob at most once); the knobs not in
+/// `specs` keep the base's values.
+pub fn apply_set(
+    base: &Subject,
+    specs: &[ParameterSpec],
+    values: &[f64],
+    check_ranges: bool,
+) -> Result<Subject, ScenarioError> {
+    if values.len() != specs.len() {
         return Err(bad(format!(
             "{} calibration values given, {} expected",
             values.len(),
-            PARAMETERS.len()
+            specs.len()
         )));
     }
-    let [
-        hip_ant,
-        body_mass,
-        com_ant,
-        com_up,
-        hip_shoulder,
-        sacral_post,
-    ] = [
-        values[0], values[1], values[2], values[3], values[4], values[5],
-    ];
+    if check_ranges {
+        for (v, p) in values.iter().zip(specs) {
+            if !(p.lower..=p.upper).contains(v) {
+                return Err(bad(format!(
+                    "{} = {v} {} lies outside its plausible range {}..{}",
+                    p.name, p.unit, p.lower, p.upper
+                )));
+            }
+        }
+    }
+    let value = |k: Knob| {
+        specs
+            .iter()
+            .zip(values)
+            .find(|(p, _)| p.knob == k)
+            .map(|(_, &v)| v)
+    };
     // The L5/S1 joint centre in the base's frame (origin at the base's hip).
     let l5s1 = base.centers_of_rotation()[Level::L5];
     // Masses above L5/S1: all the reference subject's masses (thorax and L1-L5 slices).
@@ -220,8 +320,6 @@ pub fn apply_unchecked(base: &Subject, values: &[f64]) -> Result<Subject, Scenar
         })
         .collect();
     let total_lb: f64 = masses.iter().map(|m| m.1).sum();
-    // The base's body mass, from its masses (the uncalibrated reference carries 75 kg).
-    let base_scale = total_lb / UNCALIBRATED_WEIGHT_ABOVE_L5S1_LB;
     let thorax = base
         .masses()
         .iter()
@@ -231,43 +329,91 @@ pub fn apply_unchecked(base: &Subject, values: &[f64]) -> Result<Subject, Scenar
     let composite = masses.iter().fold(Vec2::new(0.0, 0.0), |a, m| {
         a + Vec2::new(m.2.x, m.2.y) * (m.1 / total_lb)
     });
-    let target_com = to_subject(l5s1, com_ant, com_up);
-    let shift = Vec2::new(target_com.x - composite.x, target_com.y - composite.y)
-        * (total_lb / thorax.weight.0);
-    let t = (-sacral_post - SACRAL_LINE_MM[0].0) / (SACRAL_LINE_MM[1].0 - SACRAL_LINE_MM[0].0);
-    let sacral_y = SACRAL_LINE_MM[0].1 + t * (SACRAL_LINE_MM[1].1 - SACRAL_LINE_MM[0].1);
-    let sacral = to_subject(l5s1, -sacral_post, sacral_y);
-    // The hip: its new position relative to L5/S1, as a move of the base's hip.
-    let hip_new = to_subject(l5s1, hip_ant, -HIP_INFERIOR_MM);
-    let hip_delta = Vec2::new(hip_new.x, hip_new.y);
+    // Composite centre of mass, data frame (mm, +x anterior, from L5/S1).
+    let com_now = (
+        (l5s1.x - composite.x) * MM_PER_IN,
+        (composite.y - l5s1.y) * MM_PER_IN,
+    );
+    let com_target = (
+        value(Knob::UpperBodyComAnterior).unwrap_or(com_now.0),
+        value(Knob::UpperBodyComHeight).unwrap_or(com_now.1),
+    );
+    let target = to_subject(l5s1, com_target.0, com_target.1);
+    let com_shift =
+        Vec2::new(target.x - composite.x, target.y - composite.y) * (total_lb / thorax.weight.0);
+    let sacral = value(Knob::MidlineSacralPoint).map(|post| {
+        let t = (-post - SACRAL_LINE_MM[0].0) / (SACRAL_LINE_MM[1].0 - SACRAL_LINE_MM[0].0);
+        let y = SACRAL_LINE_MM[0].1 + t * (SACRAL_LINE_MM[1].1 - SACRAL_LINE_MM[0].1);
+        to_subject(l5s1, -post, y)
+    });
+    // The base's body mass, from its masses (the uncalibrated reference carries 75 kg).
+    let base_mass_kg = UNCALIBRATED_BODY_MASS_KG * total_lb / UNCALIBRATED_WEIGHT_ABOVE_L5S1_LB;
+    let mass_scale = value(Knob::BodyMass).map_or(1.0, |m| m / base_mass_kg);
+    // The hip, relative to L5/S1 (data frame), as a move of the base's hip (at the origin).
+    // (anterior, superior) of the base's hip from L5/S1.
+    let hip_now = (l5s1.x * MM_PER_IN, -l5s1.y * MM_PER_IN);
+    let hip = to_subject(
+        l5s1,
+        value(Knob::HipAnterior).unwrap_or(hip_now.0),
+        value(Knob::HipInferior).map_or(hip_now.1, |below| -below),
+    );
+    let hip_delta = Vec2::new(hip.x, hip.y);
+    let tip_offset = value(Knob::SpinousTipOffset);
+    let hip_shoulder = value(Knob::HipShoulderLength);
 
     let mut missing = None;
     let subject = base
         .edit(|d| {
-            let thorax_now = match get(d, &thorax_point) {
-                Ok(p) => p,
-                Err(e) => {
-                    missing = Some(e);
-                    return;
+            let mut fail = |e| missing = Some(e);
+            match get(d, &thorax_point) {
+                Ok(p) => {
+                    d.set_point(&thorax_point, p + com_shift);
                 }
-            };
-            d.set_point(&thorax_point, thorax_now + shift);
-            if !d.set_point("midline_sacrum", sacral) {
-                missing = Some(bad(
+                Err(e) => return fail(e),
+            }
+            if let Some(sacral) = sacral
+                && !d.set_point("midline_sacrum", sacral)
+            {
+                return fail(bad(
                     "the base subject has no point \"midline_sacrum\"".into()
                 ));
-                return;
             }
-            let scale = body_mass / UNCALIBRATED_BODY_MASS_KG;
-            for (name, w, _) in &masses {
-                d.set_mass_weight(name, Pounds(w * scale / base_scale));
+            if let Some(offset) = tip_offset {
+                // L1..L5 tips at the offset behind their multifidus insertions, same height;
+                // T11 and T12 move with L1's tip.
+                let mut l1_move = Vec2::new(0.0, 0.0);
+                for k in 1..=5 {
+                    let (Ok(mf), Ok(tip)) = (
+                        get(d, &format!("L{k}_SP_MF")),
+                        get(d, &format!("L{k}_SP_tip_est")),
+                    ) else {
+                        return fail(bad(format!("the base subject has no L{k} spinous points")));
+                    };
+                    let new = Point2::new(mf.x + offset / MM_PER_IN, tip.y);
+                    if k == 1 {
+                        l1_move = new - tip;
+                    }
+                    d.set_point(&format!("L{k}_SP_tip_est"), new);
+                }
+                for t in ["T11_SP_tip_est", "T12_SP_tip_est"] {
+                    if let Ok(p) = get(d, t) {
+                        d.set_point(t, p + l1_move);
+                    }
+                }
             }
-            d.set_hip_shoulder_length(Inches(hip_shoulder / MM_PER_IN));
+            if mass_scale != 1.0 {
+                for (name, w, _) in &masses {
+                    d.set_mass_weight(name, Pounds(w * mass_scale));
+                }
+            }
+            if let Some(l) = hip_shoulder {
+                d.set_hip_shoulder_length(Inches(l / MM_PER_IN));
+            }
             // Point edits are in the base's frame; the hip moves last.
             d.move_hip_joint_centre(hip_delta);
             d.note(&format!(
                 "CALIBRATED (lumbar calibrate): {}",
-                PARAMETERS
+                specs
                     .iter()
                     .zip(values)
                     .map(|(p, v)| format!("{} = {v:.2}", p.name))
@@ -297,7 +443,8 @@ pub struct CalibrationOptions {
     pub tolerance: f64,
     /// Where to start, in the order of [`PARAMETERS`] (the uncalibrated values if `None`).
     pub start: Option<[f64; 6]>,
-    /// The equalisation protocol.
+    /// The equalisation protocol ([`Equalisation::within_disc`] by default: the thesis's
+    /// centers of reaction lie in the disc).
     pub protocol: Equalisation,
     /// Each range widened about its middle by this factor (1: the plausible ranges). Above
     /// 1 the fit explores what an implausible subject would need; the report flags it and its
@@ -311,7 +458,7 @@ impl Default for CalibrationOptions {
             max_evaluations: 1500,
             tolerance: 1e-7,
             start: None,
-            protocol: Equalisation::default(),
+            protocol: Equalisation::within_disc(),
             range_scale: 1.0,
         }
     }
@@ -354,6 +501,8 @@ pub struct RowResidual {
     pub relative_error: [f64; 4],
     /// Whether every point of the row was equalised.
     pub all_equalised: bool,
+    /// How many of its 8 points were equalised (the maxima are over these).
+    pub equalised_points: usize,
     /// The largest |L1/L2 center of reaction| of the row (fraction of the disc depth).
     pub max_abs_l1_fraction: f64,
 }
@@ -379,6 +528,17 @@ pub struct CalibrationReport {
     pub norm: &'static str,
 }
 
+/// A row's maxima over its equalised points only (Table 8.1 publishes equalised points; a
+/// point the protocol cannot equalise has no answer under it). All the points if none is.
+pub fn equalised_results(row: &TableRow) -> RowResults {
+    let equalised: Vec<TablePoint> = row.points.iter().filter(|p| p.equalised).cloned().collect();
+    if equalised.is_empty() {
+        row.results
+    } else {
+        row_results(&equalised)
+    }
+}
+
 /// The relative errors of one row of a subject.
 pub fn row_residual(
     subject: &Subject,
@@ -389,17 +549,19 @@ pub fn row_residual(
     responder: &mut Responder,
 ) -> Result<RowResidual, ScenarioError> {
     let r = run_row(subject, row, p4, p5, protocol, responder)?;
+    let ours = equalised_results(&r);
     let rel = |a: f64, b: f64| a / b - 1.0;
     Ok(RowResidual {
         weight_lb: row.weight_lb,
         calibration: is_calibration_row(row.weight_lb),
         relative_error: [
-            rel(r.results.c5_lb, r.thesis.c5_lb),
-            rel(r.results.l5_inlb, r.thesis.l5_inlb),
-            rel(r.results.m5_inlb, r.thesis.m5_inlb),
-            rel(r.results.max_activity_psi, r.thesis.max_activity_psi),
+            rel(ours.c5_lb, r.thesis.c5_lb),
+            rel(ours.l5_inlb, r.thesis.l5_inlb),
+            rel(ours.m5_inlb, r.thesis.m5_inlb),
+            rel(ours.max_activity_psi, r.thesis.max_activity_psi),
         ],
-        ours: r.results,
+        equalised_points: r.points.iter().filter(|p| p.equalised).count(),
+        ours,
         thesis: r.thesis,
         all_equalised: r.all_equalised,
         max_abs_l1_fraction: r
@@ -431,8 +593,10 @@ fn rms(rows: &[RowResidual]) -> f64 {
 const NOT_EQUALISED_PENALTY: f64 = 1.0;
 
 /// The objective: the sum of squares of the 12 relative errors of the calibration rows.
+#[allow(clippy::too_many_arguments, reason = "private helper of the fit")]
 fn objective(
     base: &Subject,
+    specs: &[ParameterSpec],
     values: &[f64],
     rows: &[ThesisRow],
     p4: f64,
@@ -440,7 +604,7 @@ fn objective(
     protocol: &Equalisation,
     responder: &mut Responder,
 ) -> f64 {
-    let Ok(subject) = apply_unchecked(base, values) else {
+    let Ok(subject) = apply_set(base, specs, values, false) else {
         return f64::INFINITY;
     };
     let mut sum = 0.0;
@@ -459,8 +623,8 @@ fn objective(
 }
 
 /// The search box: each plausible range widened about its middle by `scale`.
-fn search_box(scale: f64) -> Vec<(f64, f64)> {
-    PARAMETERS
+fn search_box(specs: &[ParameterSpec], scale: f64) -> Vec<(f64, f64)> {
+    specs
         .iter()
         .map(|p| {
             let (mid, half) = (0.5 * (p.lower + p.upper), 0.5 * (p.upper - p.lower) * scale);
@@ -570,6 +734,16 @@ pub fn calibrate(
     base: &Subject,
     options: &CalibrationOptions,
 ) -> Result<CalibrationReport, ScenarioError> {
+    calibrate_set(base, &PARAMETERS, options)
+}
+
+/// [`calibrate`] for any set of candidate parameters (`options.start`, if given, must have
+/// six values and is used only with six parameters).
+pub fn calibrate_set(
+    base: &Subject,
+    specs: &[ParameterSpec],
+    options: &CalibrationOptions,
+) -> Result<CalibrationReport, ScenarioError> {
     let (all_rows, p4, p5) = thesis_rows();
     let rows: Vec<ThesisRow> = all_rows
         .iter()
@@ -583,11 +757,12 @@ pub fn calibrate(
             options.range_scale
         )));
     }
-    let bounds = search_box(options.range_scale);
+    let bounds = search_box(specs, options.range_scale);
     let mut responder = Responder::new();
     let mut f = |u: &[f64]| {
         objective(
             base,
+            specs,
             &from_unit(u, &bounds),
             &rows,
             p4,
@@ -596,7 +771,10 @@ pub fn calibrate(
             &mut responder,
         )
     };
-    let start = options.start.unwrap_or_else(uncalibrated_values);
+    let start: Vec<f64> = match options.start {
+        Some(v) if specs.len() == v.len() => v.to_vec(),
+        _ => specs.iter().map(|p| p.uncalibrated).collect(),
+    };
     let mut u = to_unit(&start, &bounds);
     let mut best = f(&u);
     let mut evaluations = 1;
@@ -621,7 +799,7 @@ pub fn calibrate(
         step = (step * 0.5).max(0.02);
     }
     let values = from_unit(&u, &bounds);
-    report(base, &values, &protocol, evaluations)
+    report_set(base, specs, &values, &protocol, evaluations)
 }
 
 /// The report for given parameter values (the fit's result or any other).
@@ -631,9 +809,21 @@ pub fn report(
     protocol: &Equalisation,
     evaluations: usize,
 ) -> Result<CalibrationReport, ScenarioError> {
-    let subject = apply_unchecked(base, values)?;
+    report_set(base, &PARAMETERS, values, protocol, evaluations)
+}
+
+/// [`report`] for any set of candidate parameters.
+pub fn report_set(
+    base: &Subject,
+    specs: &[ParameterSpec],
+    values: &[f64],
+    protocol: &Equalisation,
+    evaluations: usize,
+) -> Result<CalibrationReport, ScenarioError> {
+    let subject = apply_set(base, specs, values, false)?;
     let all = residuals(&subject, protocol)?;
-    let uncal = apply(base, &uncalibrated_values())?;
+    let uncalibrated: Vec<f64> = specs.iter().map(|p| p.uncalibrated).collect();
+    let uncal = apply_set(base, specs, &uncalibrated, false)?;
     let uncal_rows: Vec<RowResidual> = residuals(&uncal, protocol)?
         .into_iter()
         .filter(|r| r.calibration)
@@ -641,7 +831,7 @@ pub fn report(
     let (calibration_rows, prediction_rows): (Vec<_>, Vec<_>) =
         all.into_iter().partition(|r| r.calibration);
     Ok(CalibrationReport {
-        parameters: PARAMETERS
+        parameters: specs
             .iter()
             .zip(values)
             .map(|(p, &v)| CalibratedParameter {

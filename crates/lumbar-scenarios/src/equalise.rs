@@ -54,6 +54,23 @@ pub fn fractions(x: f64, l5: f64) -> PerLevel<f64> {
     PerLevel::from_fn(|l: Level| x + (l5 - x) * (l.index() as f64 / 4.0))
 }
 
+impl Equalisation {
+    /// The protocol with the L1/L2 search limited to the disc, |fraction| <= 0.5: ch. 6.2
+    /// places the center of reaction "on the disc bisector between the anterior and posterior
+    /// edges of the disc" (and allows +/-0.4); figure 8.6's axis runs from +0.5 to -0.5. The
+    /// default's +/-1.5 finds roots outside the disc on the rebuilt subject in the erect stance
+    /// only, where a center of reaction beyond the disc's anterior edge makes the optimum
+    /// co-contract rectus abdominis (docs/thesis-gaps.md, "Table 8.1"). Table 8.1's regression
+    /// tests and the calibration use this protocol; a point it cannot equalise is reported as
+    /// not equalised.
+    pub fn within_disc() -> Self {
+        Equalisation {
+            bracket: 0.5,
+            ..Equalisation::default()
+        }
+    }
+}
+
 /// An equalised (or not) point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EqualisedPoint {
