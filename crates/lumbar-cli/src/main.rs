@@ -6,10 +6,12 @@
 
 mod draw;
 mod error;
+mod heatmap;
 mod io;
 mod plot;
 mod point;
 mod reproduce;
+mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -46,11 +48,14 @@ enum TableFormat {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Validate a subject file and print a summary (bodies, muscles per group, strands per
-    /// level, total area per group).
+    /// level, total area per group), or a scenario file (its subject, cases and sweep).
     Check {
-        /// The subject file (TOML, schema 1; see docs/subject-format.md).
+        /// The subject or scenario file (TOML, schema 1; see docs/subject-format.md, docs/cli.md).
         file: PathBuf,
     },
+    /// Every point of a grid of loads x flexion angles, in parallel: points.csv, points.json
+    /// and SVG heatmaps of L5/S1 compression and of the largest activity.
+    Sweep(Box<sweep::SweepArgs>),
     /// Draw a picture as SVG.
     Draw {
         #[command(subcommand)]
@@ -234,6 +239,10 @@ fn write_all<N: AsRef<str>>(dir: &Path, files: &[(N, String)]) -> Result<(), Cli
 
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
+        Command::Check { file } if sweep::is_scenario(&io::read_text(&file)?) => {
+            print!("{}", sweep::check_scenario(&file)?);
+        }
+        Command::Sweep(args) => sweep::run(&args)?,
         Command::Check { file } => {
             let subject = io::read_subject(&file)?;
             println!("{}: ok", file.display());

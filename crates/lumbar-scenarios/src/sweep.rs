@@ -853,15 +853,13 @@ fn search_near(
     (g.abs() <= protocol.tolerance).then(|| accept(x, g, r, slope))
 }
 
-/// Runs load row `i` of the grid, angle by angle, with one responder: the same points in the
-/// same order whatever thread runs it. Does not validate (see [`run`]).
-pub fn run_row(
-    subject: &Subject,
-    spec: &SweepSpec,
-    i: usize,
-    responder: &mut Responder,
-) -> Vec<SweepPoint> {
-    responder.reset();
+/// Runs load row `i` of the grid, angle by angle, with a responder of its own (the QP
+/// solver's state carries from solve to solve, and a solve's last digits can depend on it):
+/// the same points in the same order whatever thread runs it and whatever ran before. Does
+/// not validate (see [`run`]).
+pub fn run_row(subject: &Subject, spec: &SweepSpec, i: usize) -> Vec<SweepPoint> {
+    let mut responder = Responder::new();
+    let responder = &mut responder;
     let load_lb = spec.loads_lb.value(i);
     let load = Pounds(load_lb);
     let alpha0_deg = spec.alpha0.at(load_lb);
@@ -968,8 +966,8 @@ pub fn run(
     spec.validate(subject)?;
     let rows: Vec<Vec<SweepPoint>> = (0..spec.loads_lb.len())
         .into_par_iter()
-        .map_init(Responder::new, |responder, i| {
-            let row = run_row(subject, spec, i, responder);
+        .map(|i| {
+            let row = run_row(subject, spec, i);
             progress(row.len());
             row
         })

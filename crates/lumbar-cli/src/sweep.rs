@@ -1,0 +1,764 @@
+//! `lumbar sweep`: every point of a load x flexion-angle grid (lumbar_scenarios::sweep), written
+//! as `points.csv`, `points.json` and two SVG heatmaps; and the scenario branch of
+//! `lumbar check`. Parsing, running, writing and plotting only.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::io::{IsTerminal, Write as _};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use lumbar_anatomy::Subject;
+use lumbar_geom::Pounds;
+use lumbar_scenarios::equalise::Equalisation;
+use lumbar_scenarios::response::{PointFields, describe};
+use lumbar_scenarios::scenario::{Reaction, Scenario};
+use lumbar_scenarios::sweep::{
+    Alpha0, Axis, Input, Start, Status, SweepError, SweepPoint, SweepRun, SweepSpec,
+};
+use lumbar_statics::Weights;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::CliError;
+use crate::heatmap::{Contour, Heatmap};
+use crate::io;
+
+/// How the root search of an equalised point starts.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub(crate) enum StartArg {
+    /// From the previous angle's L1/L2 center, the full protocol where that fails.
+    Neighbour,
+    /// The full protocol (scan and root finding) at every point.
+    FullProtocol,
+}
+
+/// The arguments of `lumbar sweep`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct SweepArgs {
+    /// The subject file.
+    #[arg(long, required_unless_present = "scenario")]
+    subject: Option<PathBuf>,
+    /// The loads held in the hands, lb: FROM:TO:STEP (TO - FROM a whole number of steps) or
+    /// one number.
+    #[arg(long = "loads-lb", required_unless_present = "scenario")]
+    loads_lb: Option<String>,
+    /// The flexion angles ALPHA, degrees: FROM:TO:STEP or one number.
+    #[arg(long = "angles-deg", required_unless_present = "scenario")]
+    angles_deg: Option<String>,
+    /// ALPHA_0, degrees, the same at every load.
+    #[arg(
+        long = "alpha0-deg",
+        allow_negative_numbers = true,
+        required_unless_present_any = ["scenario", "alpha0_from_table_8_1"],
+        conflicts_with = "alpha0_from_table_8_1"
+    )]
+    alpha0_deg: Option<f64>,
+    /// ALPHA_0 from Table 8.1's (weight, ALPHA_0) rows, interpolated linearly in the load
+    /// (constant below 0 lb and above 400 lb).
+    #[arg(long = "alpha0-from-table-8-1")]
+    alpha0_from_table_8_1: bool,
+    /// The weights P1,P2,P3,P4,P5 of eq. 7.1.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        required_unless_present = "scenario"
+    )]
+    weights: Option<Vec<f64>>,
+    /// An upper limit on the net ligament tension, T_LIM, lb (eq. 7.5).
+    #[arg(long = "t-lim-lb", allow_negative_numbers = true)]
+    t_lim_lb: Option<f64>,
+    /// Apply the Table 8.1 protocol at every point (L5/S1 center at +0.4, L1/L2's found so
+    /// that C5/C1 - 1 = 20% +/- 0.05%).
+    #[arg(long, conflicts_with = "reaction")]
+    equalise: bool,
+    /// Fixed centers of reaction f1,...,f5 (fractions of the disc depth, positive anterior,
+    /// L1/L2 first; default 0, the disc centres).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    reaction: Option<Vec<f64>>,
+    /// Read everything but --threads, --start and --out from a scenario file with a [sweep]
+    /// section (docs/cli.md).
+    #[arg(
+        long,
+        conflicts_with_all = ["subject", "loads_lb", "angles_deg", "alpha0_deg", "alpha0_from_table_8_1", "weights", "t_lim_lb", "equalise", "reaction"]
+    )]
+    scenario: Option<PathBuf>,
+    /// How an equalised point's root search starts.
+    #[arg(long, value_enum, default_value = "neighbour")]
+    start: StartArg,
+    /// Worker threads (default: one per core). The output does not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// The directory to write points.csv, points.json, compression_l5s1.svg and
+    /// max_activity.svg into.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn argument(arg: &'static str, problem: impl Into<String>) -> CliError {
+    CliError::Argument {
+        arg,
+        problem: problem.into(),
+    }
+}
+
+fn axis(arg: &'static str, text: &str) -> Result<Axis, CliError> {
+    Axis::parse(text).map_err(|e| argument(arg, format!("`{text}`: {e}")))
+}
+
+/// The argument (or scenario field) an input error is about.
+fn input_name(input: Input, from_scenario: bool) -> &'static str {
+    match (input, from_scenario) {
+        (Input::Loads, false) => "--loads-lb",
+        (Input::Angles, false) => "--angles-deg",
+        (Input::Alpha0, false) => "--alpha0-deg",
+        (Input::Weights, false) => "--weights",
+        (Input::TLim, false) => "--t-lim-lb",
+        (Input::Reaction, false) => "--reaction",
+        (Input::Loads, true) => "sweep.loads_lb",
+        (Input::Angles, true) => "sweep.angles_deg",
+        (Input::Alpha0, true) => "alpha0_deg",
+        (Input::Weights, true) => "weights",
+        (Input::TLim, true) => "t_lim_lb",
+        (Input::Reaction, true) => "reaction",
+        _ => "sweep",
+    }
+}
+
+fn sweep_error(e: SweepError, scenario: Option<&Path>) -> CliError {
+    match (&e, scenario) {
+        (SweepError::Input { input, problem }, None) => {
+            argument(input_name(*input, false), problem.clone())
+        }
+        (SweepError::Input { input, problem }, Some(path)) => CliError::Argument {
+            arg: "--scenario",
+            problem: format!(
+                "{}: `{}`: {problem}",
+                path.display(),
+                input_name(*input, true)
+            ),
+        },
+        (_, Some(path)) => argument("--scenario", format!("{}: {e}", path.display())),
+        (_, None) => argument("--loads-lb", e.to_string()),
+    }
+}
+
+fn scenario_error(path: &Path, problem: String) -> CliError {
+    // A ScenarioError's message reads "scenario: PATH: problem".
+    CliError::Model(lumbar_scenarios::ScenarioError::Scenario(format!(
+        "{}: {problem}",
+        path.display()
+    )))
+}
+
+/// A scenario file and its subject (relative to the file; the built-in reference subject if
+/// it names none).
+pub(crate) fn read_scenario(path: &Path) -> Result<(Scenario, Subject, String), CliError> {
+    let text = io::read_text(path)?;
+    let scenario = Scenario::from_toml_str(&text).map_err(|e| match e {
+        lumbar_scenarios::ScenarioError::Scenario(m) => scenario_error(path, m),
+        other => scenario_error(path, other.to_string()),
+    })?;
+    let (subject, name) = match &scenario.subject {
+        Some(rel) => {
+            let p = path.parent().unwrap_or(Path::new(".")).join(rel);
+            (io::read_subject(&p)?, p.display().to_string())
+        }
+        None => (
+            Subject::from_toml_str(lumbar_scenarios::REFERENCE_SUBJECT)
+                .unwrap_or_else(|e| unreachable!("the built-in reference subject is valid: {e}")),
+            "reference (built in)".to_owned(),
+        ),
+    };
+    Ok((scenario, subject, name))
+}
+
+/// The spec from the command line or the scenario file, with the subject and its name.
+fn spec(args: &SweepArgs) -> Result<(SweepSpec, Subject, String), CliError> {
+    let start = match args.start {
+        StartArg::Neighbour => Start::Neighbour,
+        StartArg::FullProtocol => Start::FullProtocol,
+    };
+    if let Some(path) = &args.scenario {
+        let (scenario, subject, name) = read_scenario(path)?;
+        let mut spec =
+            SweepSpec::from_scenario(&scenario).map_err(|e| sweep_error(e, Some(path)))?;
+        spec.start = start;
+        return Ok((spec, subject, name));
+    }
+    // clap enforces these when there is no --scenario.
+    let missing = |arg| argument(arg, "is required without --scenario");
+    let subject_path = args.subject.as_ref().ok_or_else(|| missing("--subject"))?;
+    let subject = io::read_subject(subject_path)?;
+    let loads_lb = axis(
+        "--loads-lb",
+        args.loads_lb
+            .as_deref()
+            .ok_or_else(|| missing("--loads-lb"))?,
+    )?;
+    let angles_deg = axis(
+        "--angles-deg",
+        args.angles_deg
+            .as_deref()
+            .ok_or_else(|| missing("--angles-deg"))?,
+    )?;
+    let w = args
+        .weights
+        .as_deref()
+        .ok_or_else(|| missing("--weights"))?;
+    let w: [f64; 5] = w.try_into().map_err(|_| {
+        argument(
+            "--weights",
+            format!(
+                "expected 5 comma-separated numbers (P1,P2,P3,P4,P5), got {}",
+                w.len()
+            ),
+        )
+    })?;
+    let weights = Weights::new(w).map_err(|e| argument("--weights", e.to_string()))?;
+    let alpha0 = match (args.alpha0_deg, args.alpha0_from_table_8_1) {
+        (Some(a), false) => Alpha0::FixedDeg(a),
+        (None, true) => Alpha0::from_table_8_1(),
+        _ => return Err(missing("--alpha0-deg")),
+    };
+    let reaction = if args.equalise {
+        Reaction::Equalise(Equalisation::default())
+    } else {
+        match &args.reaction {
+            Some(v) => Reaction::Fractions(v.as_slice().try_into().map_err(|_| {
+                argument(
+                    "--reaction",
+                    format!(
+                        "expected 5 comma-separated numbers (one fraction per level, L1/L2 first), got {}",
+                        v.len()
+                    ),
+                )
+            })?),
+            None => Reaction::Fractions([0.0; 5]),
+        }
+    };
+    Ok((
+        SweepSpec {
+            loads_lb,
+            angles_deg,
+            alpha0,
+            weights,
+            t_lim: args.t_lim_lb.map(Pounds),
+            reaction,
+            start,
+        },
+        subject,
+        subject_path.display().to_string(),
+    ))
+}
+
+/// Runs `lumbar sweep`.
+pub(crate) fn run(args: &SweepArgs) -> Result<(), CliError> {
+    let (spec, subject, subject_name) = spec(args)?;
+    let scenario = args.scenario.as_deref();
+    spec.validate(&subject)
+        .map_err(|e| sweep_error(e, scenario))?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        if n == 0 {
+            return Err(argument("--threads", "is 0; give 1 or more"));
+        }
+        pool = pool.num_threads(n);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| argument("--threads", e.to_string()))?;
+    let total = spec.loads_lb.len() * spec.angles_deg.len();
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(total as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} points ({per_sec}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let started = Instant::now();
+    let progress = |n: usize| {
+        if let Some(b) = &bar {
+            b.inc(n as u64);
+        }
+    };
+    let result = pool
+        .install(|| lumbar_scenarios::sweep::run(&subject, &spec, &progress))
+        .map_err(|e| sweep_error(e, scenario))?;
+    let computed = started.elapsed();
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+
+    io::create_dir(&args.out)?;
+    let header = Header::new(&spec, &subject_name, &result);
+    let chunks = pool.install(|| csv_rows(&result));
+    write_streamed(&args.out.join("points.csv"), &csv_header(), &chunks, "")?;
+    let chunks = pool.install(|| json_rows(&result));
+    let head = format!(
+        "{},\n\"points\": [\n",
+        json_text(&header).trim_end_matches('}')
+    );
+    write_streamed(&args.out.join("points.json"), &head, &chunks, "\n]}\n")?;
+    drop(chunks);
+    let plots = plots(&result).map_err(|p| argument("--out", p))?;
+    for (name, svg) in &plots {
+        io::write_atomic(&args.out.join(name), svg.as_bytes())?;
+    }
+    let written = started.elapsed();
+
+    let counts: Vec<String> = result
+        .counts()
+        .iter()
+        .filter(|(_, n)| *n > 0)
+        .map(|(s, n)| format!("{n} {}", s.name()))
+        .collect();
+    let threads = pool.current_num_threads();
+    let secs = computed.as_secs_f64();
+    eprintln!(
+        "swept {total} points ({} loads x {} angles): {}; {} QP solves ({:.2} per point); computed in {secs:.2} s on {threads} threads ({:.0} points/s per thread), written in {:.2} s; wrote points.csv, points.json, {} in {}",
+        spec.loads_lb.len(),
+        spec.angles_deg.len(),
+        counts.join(", "),
+        result.qp_solves(),
+        result.qp_solves() as f64 / total.max(1) as f64,
+        total as f64 / secs.max(1e-9) / threads as f64,
+        (written - computed).as_secs_f64(),
+        plots.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Writes a head, the chunks and a tail through a temporary file in the same directory and a
+/// rename (as `io::write_atomic`, without holding the whole file in memory twice).
+fn write_streamed(path: &Path, head: &str, chunks: &[String], tail: &str) -> Result<(), CliError> {
+    let err = |source| CliError::Write {
+        path: path.to_owned(),
+        source,
+    };
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        name.unwrap_or_default(),
+        std::process::id()
+    ));
+    let result = (|| {
+        let mut f = std::io::BufWriter::with_capacity(1 << 20, fs::File::create(&tmp)?);
+        f.write_all(head.as_bytes())?;
+        for c in chunks {
+            f.write_all(c.as_bytes())?;
+        }
+        f.write_all(tail.as_bytes())?;
+        let f = f.into_inner().map_err(|e| e.into_error())?;
+        f.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result.map_err(err)
+}
+
+/// The inputs, written at the head of points.json.
+#[derive(Serialize)]
+struct Header<'a> {
+    subject: &'a str,
+    loads_lb: &'a Axis,
+    angles_deg: &'a Axis,
+    alpha0: &'a Alpha0,
+    weights: [f64; 5],
+    t_lim_lb: Option<f64>,
+    reaction: &'a Reaction,
+    start: Start,
+    counts: std::collections::BTreeMap<Status, usize>,
+    qp_solves: usize,
+}
+
+impl<'a> Header<'a> {
+    fn new(spec: &'a SweepSpec, subject: &'a str, run: &SweepRun) -> Self {
+        let w = &spec.weights;
+        Header {
+            subject,
+            loads_lb: &spec.loads_lb,
+            angles_deg: &spec.angles_deg,
+            alpha0: &spec.alpha0,
+            weights: [w.p1, w.p2, w.p3, w.p4, w.p5],
+            t_lim_lb: spec.t_lim.map(|t| t.0),
+            reaction: &spec.reaction,
+            start: spec.start,
+            counts: run.counts().into_iter().collect(),
+            qp_solves: run.qp_solves(),
+        }
+    }
+}
+
+fn json_text<T: Serialize>(value: &T) -> String {
+    // Plain data with string keys and finite numbers serialises.
+    serde_json::to_string(value).unwrap_or_else(|e| unreachable!("serialisable: {e}"))
+}
+
+/// One point in points.json: every key present, null where the point has no value.
+#[derive(Serialize)]
+struct JsonPoint<'a> {
+    load_lb: f64,
+    flexion_deg: f64,
+    alpha0_deg: f64,
+    status: Status,
+    error: Option<&'a str>,
+    within_thesis_range: Option<bool>,
+    spread: Option<f64>,
+    reaction_fraction: Option<[f64; 5]>,
+    activity_psi: Option<[f64; 7]>,
+    shear_lb: Option<[f64; 5]>,
+    compression_lb: Option<[f64; 5]>,
+    net_ligament_tension_lb: Option<[f64; 5]>,
+    ligament_strand_tension_lb: Option<[f64; 5]>,
+    muscle_moment_inlb: Option<[f64; 5]>,
+    ligament_moment_inlb: Option<[f64; 5]>,
+    external_moment_inlb: Option<[f64; 5]>,
+    objective: Option<f64>,
+    active_constraints: Option<Vec<String>>,
+    qp_solves: usize,
+    from_neighbour: bool,
+}
+
+fn json_point(p: &SweepPoint) -> JsonPoint<'_> {
+    let v = p.outcome.values();
+    let f = v.map(|v| &v.fields);
+    JsonPoint {
+        load_lb: p.load_lb,
+        flexion_deg: p.flexion_deg,
+        alpha0_deg: p.alpha0_deg,
+        status: p.outcome.status(),
+        error: p.outcome.error(),
+        within_thesis_range: v.map(|v| v.within_thesis_range),
+        spread: v.and_then(|v| v.spread),
+        reaction_fraction: f.map(|f| f.reaction_fraction),
+        activity_psi: f.map(|f| f.activity_psi),
+        shear_lb: f.map(|f| f.shear_lb),
+        compression_lb: f.map(|f| f.compression_lb),
+        net_ligament_tension_lb: f.map(|f| f.net_ligament_tension_lb),
+        ligament_strand_tension_lb: f.map(|f| f.ligament_strand_tension_lb),
+        muscle_moment_inlb: f.map(|f| f.muscle_moment_inlb),
+        ligament_moment_inlb: f.map(|f| f.ligament_moment_inlb),
+        external_moment_inlb: f.map(|f| f.external_moment_inlb),
+        objective: v.map(|v| v.objective),
+        active_constraints: v.map(|v| v.active.iter().map(|&k| describe(k)).collect()),
+        qp_solves: p.qp_solves,
+        from_neighbour: p.from_neighbour,
+    }
+}
+
+/// The rows of the grid, one string per load row (formatted in parallel, joined in order).
+fn json_rows(run: &SweepRun) -> Vec<String> {
+    let n = run.angles_deg.len();
+    let total = run.points.len();
+    run.points
+        .par_chunks(n.max(1))
+        .enumerate()
+        .map(|(i, row)| {
+            let mut s = String::with_capacity(row.len() * 1400);
+            for (j, p) in row.iter().enumerate() {
+                s.push_str(&json_text(&json_point(p)));
+                if i * n + j + 1 < total {
+                    s.push_str(",\n");
+                }
+            }
+            s
+        })
+        .collect()
+}
+
+const LEVELS: [&str; 5] = ["L1L2", "L2L3", "L3L4", "L4L5", "L5S1"];
+const GROUPS: [&str; 7] = ["es", "mf", "ld", "ql", "ps", "ra", "ob"];
+const FIELD_STEMS: [&str; 7] = [
+    "shear_lb",
+    "compression_lb",
+    "net_ligament_tension_lb",
+    "ligament_strand_tension_lb",
+    "muscle_moment_inlb",
+    "ligament_moment_inlb",
+    "external_moment_inlb",
+];
+
+/// points.csv's header: the columns of `lumbar reproduce`'s CSV, plus the sweep's.
+pub(crate) fn csv_header() -> String {
+    let mut h: Vec<String> = [
+        "load_lb",
+        "flexion_deg",
+        "alpha0_deg",
+        "status",
+        "error",
+        "within_thesis_range",
+        "spread",
+    ]
+    .map(String::from)
+    .to_vec();
+    h.extend(LEVELS.iter().map(|l| format!("reaction_fraction_{l}")));
+    h.extend(GROUPS.iter().map(|g| format!("activity_{g}_psi")));
+    for name in FIELD_STEMS {
+        let (stem, unit) = name.rsplit_once('_').unwrap_or((name, ""));
+        h.extend(LEVELS.iter().map(|l| format!("{stem}_{l}_{unit}")));
+    }
+    h.extend(
+        [
+            "objective",
+            "active_constraints",
+            "qp_solves",
+            "from_neighbour",
+        ]
+        .map(String::from),
+    );
+    h.join(",") + "\n"
+}
+
+fn csv_quote(s: &str) -> String {
+    format!("\"{}\"", s.replace('"', "\"\""))
+}
+
+fn fields_arrays(f: &PointFields) -> [&[f64]; 9] {
+    [
+        &f.reaction_fraction,
+        &f.activity_psi,
+        &f.shear_lb,
+        &f.compression_lb,
+        &f.net_ligament_tension_lb,
+        &f.ligament_strand_tension_lb,
+        &f.muscle_moment_inlb,
+        &f.ligament_moment_inlb,
+        &f.external_moment_inlb,
+    ]
+}
+
+fn csv_point(s: &mut String, p: &SweepPoint) {
+    let _ = write!(
+        s,
+        "{},{},{},{},",
+        p.load_lb,
+        p.flexion_deg,
+        p.alpha0_deg,
+        p.outcome.status().name()
+    );
+    if let Some(e) = p.outcome.error() {
+        s.push_str(&csv_quote(e));
+    }
+    match p.outcome.values() {
+        Some(v) => {
+            let _ = write!(s, ",{},", v.within_thesis_range);
+            if let Some(x) = v.spread {
+                let _ = write!(s, "{x:?}");
+            }
+            for arr in fields_arrays(&v.fields) {
+                for x in arr {
+                    let _ = write!(s, ",{x:?}");
+                }
+            }
+            let active: Vec<String> = v.active.iter().map(|&k| describe(k)).collect();
+            let _ = write!(s, ",{:?},{}", v.objective, csv_quote(&active.join("; ")));
+        }
+        // within_thesis_range, spread, 47 fields, objective, active_constraints: empty.
+        None => s.push_str(&",".repeat(2 + 47 + 2)),
+    }
+    let _ = writeln!(s, ",{},{}", p.qp_solves, p.from_neighbour);
+}
+
+fn csv_rows(run: &SweepRun) -> Vec<String> {
+    run.points
+        .par_chunks(run.angles_deg.len().max(1))
+        .map(|row| {
+            let mut s = String::with_capacity(row.len() * 1000);
+            for p in row {
+                csv_point(&mut s, p);
+            }
+            s
+        })
+        .collect()
+}
+
+/// The NIOSH limits for L5/S1 compression (revised lifting equation, Waters et al. 1993):
+/// the action limit, 3400 N, and the maximum, 6400 N.
+pub(crate) const NIOSH_ACTION_LIMIT_N: f64 = 3400.0;
+/// See [`NIOSH_ACTION_LIMIT_N`].
+pub(crate) const NIOSH_MAXIMUM_N: f64 = 6400.0;
+/// Newtons per pound-force (exact, by the definition of the pound and standard gravity).
+pub(crate) const NEWTONS_PER_LBF: f64 = 4.4482216152605;
+
+fn niosh_contours() -> Vec<Contour> {
+    [
+        (NIOSH_ACTION_LIMIT_N, "NIOSH action limit"),
+        (NIOSH_MAXIMUM_N, "NIOSH maximum"),
+    ]
+    .into_iter()
+    .map(|(n, what)| {
+        let lbf = n / NEWTONS_PER_LBF;
+        Contour {
+            level: lbf,
+            label: format!("{what}: L5/S1 compression {n:.0} N ({lbf:.1} lbf)"),
+        }
+    })
+    .collect()
+}
+
+/// The two heatmaps, with the NIOSH compression contours on both.
+fn plots(run: &SweepRun) -> Result<Vec<(&'static str, String)>, String> {
+    let (nl, na) = (run.loads_lb.len(), run.angles_deg.len());
+    let grid = |f: &dyn Fn(&PointFields) -> f64| -> Vec<Option<f64>> {
+        run.points
+            .iter()
+            .map(|p| p.outcome.values().map(|v| f(&v.fields)))
+            .collect()
+    };
+    let compression = grid(&|f| f.compression_lb[4]);
+    let activity = grid(&|f| {
+        f.activity_psi
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
+    });
+    let base = |title: &str, values: Vec<Option<f64>>, unit: &str| Heatmap {
+        title: title.to_owned(),
+        x_label: "load in the hands (lb)".into(),
+        y_label: "flexion angle ALPHA (deg)".into(),
+        value_label: unit.to_owned(),
+        xs: run.loads_lb.values(),
+        ys: run.angles_deg.values(),
+        values,
+        contour_values: compression.clone(),
+        contours: niosh_contours(),
+    };
+    debug_assert_eq!(compression.len(), nl * na);
+    Ok(vec![
+        (
+            "compression_l5s1.svg",
+            base(
+                "L5/S1 compression over load and flexion",
+                compression.clone(),
+                "L5/S1 compression (lb)",
+            )
+            .render()?,
+        ),
+        (
+            "max_activity.svg",
+            base(
+                "Largest muscle-group activity over load and flexion",
+                activity,
+                "largest group activity (psi)",
+            )
+            .render()?,
+        ),
+    ])
+}
+
+/// The scenario branch of `lumbar check`: the file parses, its subject loads and validates,
+/// every case's inputs and the `[sweep]` grid are valid. Returns the summary to print.
+pub(crate) fn check_scenario(path: &Path) -> Result<String, CliError> {
+    let (scenario, subject, subject_name) = read_scenario(path)?;
+    let bad = |problem: String| scenario_error(path, problem);
+    let mut s = String::new();
+    let _ = writeln!(s, "{}: ok", path.display());
+    let _ = writeln!(
+        s,
+        "scenario `{}` (schema {}), subject {subject_name}",
+        scenario.name, scenario.schema
+    );
+    let reaction = |r: &Reaction| match r {
+        Reaction::Fractions(f) => format!("fixed centers of reaction {f:?}"),
+        Reaction::Equalise(_) => "equalised (Table 8.1 protocol)".to_owned(),
+    };
+    for (i, c) in scenario.case.iter().enumerate() {
+        let load = c.load_lb.unwrap_or(scenario.load_lb);
+        let alpha0 = c.alpha0_deg.unwrap_or(scenario.alpha0_deg);
+        let weights = c.weights.unwrap_or(scenario.weights);
+        let t_lim = if c.no_t_lim {
+            None
+        } else {
+            c.t_lim_lb.or(scenario.t_lim_lb)
+        };
+        let r = c
+            .reaction
+            .clone()
+            .unwrap_or_else(|| scenario.reaction.clone());
+        // The case as a one-load sweep over its angles validates the same way a sweep does.
+        let name = |input: Input| input_name(input, true);
+        let where_ =
+            |input: Input, problem: String| bad(format!("case[{i}] `{}`: {problem}", name(input)));
+        Weights::new(weights).map_err(|e| where_(Input::Weights, e.to_string()))?;
+        let lo = c.flexion_deg.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = c
+            .flexion_deg
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        for deg in [lo, hi] {
+            let spec = SweepSpec {
+                loads_lb: Axis::new(load, load, 1.0)
+                    .map_err(|e| where_(Input::Loads, e.to_string()))?,
+                angles_deg: Axis::new(deg, deg, 1.0)
+                    .map_err(|e| where_(Input::Angles, e.to_string()))?,
+                alpha0: Alpha0::FixedDeg(alpha0),
+                weights: Weights::new(weights)
+                    .map_err(|e| where_(Input::Weights, e.to_string()))?,
+                t_lim: t_lim.map(Pounds),
+                reaction: r.clone(),
+                start: Start::Neighbour,
+            };
+            spec.validate(&subject).map_err(|e| match e {
+                SweepError::Input { input, problem } => where_(input, problem),
+                other => bad(other.to_string()),
+            })?;
+        }
+        let _ = writeln!(
+            s,
+            "  case {i} `{}`: {} angles {lo}-{hi} deg, load {load} lb, ALPHA_0 {alpha0} deg, {}{}",
+            c.label,
+            c.flexion_deg.len(),
+            reaction(&r),
+            t_lim.map_or(String::new(), |t| format!(", T_LIM {t} lb"))
+        );
+    }
+    if scenario.sweep.is_some() {
+        let spec = SweepSpec::from_scenario(&scenario).map_err(|e| match e {
+            SweepError::Input { input, problem } => {
+                bad(format!("`{}`: {problem}", input_name(input, true)))
+            }
+            other => bad(other.to_string()),
+        })?;
+        spec.validate(&subject).map_err(|e| match e {
+            SweepError::Input { input, problem } => {
+                bad(format!("`{}`: {problem}", input_name(input, true)))
+            }
+            other => bad(other.to_string()),
+        })?;
+        let alpha0 = match &spec.alpha0 {
+            Alpha0::FixedDeg(a) => format!("ALPHA_0 {a} deg"),
+            Alpha0::InterpolatedDeg(_) => "ALPHA_0 from Table 8.1".to_owned(),
+        };
+        let _ = writeln!(
+            s,
+            "  sweep: {} loads {}-{} lb x {} angles {}-{} deg = {} points, {alpha0}, {}",
+            spec.loads_lb.len(),
+            spec.loads_lb.from(),
+            spec.loads_lb.to(),
+            spec.angles_deg.len(),
+            spec.angles_deg.from(),
+            spec.angles_deg.to(),
+            spec.loads_lb.len() * spec.angles_deg.len(),
+            reaction(&spec.reaction)
+        );
+    }
+    Ok(s)
+}
+
+/// Whether a TOML file is a scenario (it has `case`, `sweep` or `reaction` at the top) rather
+/// than a subject.
+pub(crate) fn is_scenario(text: &str) -> bool {
+    text.parse::<toml::Table>().is_ok_and(|t| {
+        t.contains_key("case") || t.contains_key("sweep") || t.contains_key("reaction")
+    })
+}
