@@ -62,19 +62,19 @@ def rng(quantity, level=""):
 
 
 # ================================================================ CALIBRATED (issue 6)
-# Six parameters fitted to the 0, 100 and 400 lb rows of Table 8.1 by
+# Five parameters fitted to the 0, 100 and 400 lb rows of Table 8.1 by
 #     lumbar calibrate
 # (lumbar_scenarios::calibrate::calibrate with CalibrationOptions::default(), from the
 # uncalibrated values; the same fit: cargo run --release -p lumbar-scenarios --example
 # calibrate_fit). Each lies in its plausible range (crates/lumbar-scenarios/src/calibrate.rs
 # PARAMETERS gives the ranges and sources; docs/reference-subject.md, "Calibration"). Every
-# one ended at a bound of its range (Table 8.1 is nearly insensitive to the hip: 23.0% at 8 mm,
-# 23.5% at 38 mm): see docs/validation.md for the fit and its residuals.
+# one ended at a bound of its range: see docs/validation.md for the fit and its residuals. The
+# hip joint centre and the hip-shoulder length keep their plausible_ranges.csv means (Table
+# 8.1's equalised points hardly depend on them).
 # `--uncalibrated PATH` writes the uncalibrated subject (CALIBRATED = None) to PATH instead.
 CALIBRATION_COMMAND = "lumbar calibrate (lumbar_scenarios::calibrate, CalibrationOptions::default(): Nelder-Mead, 12 relative errors of the 0, 100, 400 lb rows of Table 8.1)"
 CALIBRATED = {
     # name: (value, lower, upper, source of the range)
-    "hip_anterior_mm": (8.0, 8.0, 38.0, "plausible_ranges.csv hip_centre_rel_L5S1_x (DERIVED)"),
     "body_mass_kg": (77.0, 57.2, 77.0, "BMI 18.5-24.9 at the ANSUR II stature 1758 mm of plausible_ranges.csv hip_shoulder_length (DERIVED)"),
     "upper_body_com_anterior_mm": (25.0, -20.0, 25.0, "plausible_ranges.csv upper_body_com_rel_L5S1_x (DERIVED, POORLY CONSTRAINED)"),
     "upper_body_com_height_mm": (280.0, 200.0, 280.0, "plausible_ranges.csv upper_body_com_rel_L5S1_y (DERIVED)"),
@@ -312,14 +312,9 @@ else:
     w('description = "Adult male (75 kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables; see docs/reference-subject.md"')
 w("")
 hx, hy = xy(float(hip_x["mean"]), float(hip_y["mean"]))
-if CALIBRATED:
-    hx, hy = xy(cal("hip_anterior_mm"), float(hip_y["mean"]))
 w("[frame]")
 w(f"hip_joint_centre = {{ x_in = {num(hx)}, y_in = {num(hy)} }}")
-if CALIBRATED:
-    w(f"source = {q(cal_src('hip_anterior_mm') + '; inferior ' + hip_y['mean'][1:] + ' mm: plausible_ranges.csv hip_centre_rel_L5S1_y (DERIVED), not calibrated')}")
-else:
-  w(f"source = {q('plausible_ranges.csv hip_centre_rel_L5S1_x/_y (DERIVED from pelvic tilt 13.5 deg, sacral slope 39.5 deg, pelvic thickness 105 mm): hip ' + hip_x['mean'] + ' mm anterior, ' + hip_y['mean'][1:] + ' mm inferior of L5/S1; calibration candidate')}")
+w(f"source = {q('plausible_ranges.csv hip_centre_rel_L5S1_x/_y (DERIVED from pelvic tilt 13.5 deg, sacral slope 39.5 deg, pelvic thickness 105 mm): hip ' + hip_x['mean'] + ' mm anterior, ' + hip_y['mean'][1:] + ' mm inferior of L5/S1; calibration candidate' + ('; not calibrated (Table 8.1 hardly depends on it)' if CALIBRATED else ''))}")
 w("")
 w("[model]")
 w("reaction_fraction_limit = 1.5")

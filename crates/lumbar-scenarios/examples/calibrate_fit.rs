@@ -1,5 +1,5 @@
 //! Runs the calibration fit and prints the report.
-//! `cargo run --release -p lumbar-scenarios --example calibrate_fit [max_evaluations] [v1 .. v6]`
+//! `cargo run --release -p lumbar-scenarios --example calibrate_fit [max_evaluations] [start values]`
 //! Environment: `SET=name,name,...` fits another set of candidates (calibrate::CANDIDATES);
 //! `BRACKET=0.5` another equalisation bracket; `RANGE_SCALE=3` ranges widened about their
 //! middles (what an implausible subject would need: never a result).
@@ -33,8 +33,8 @@ fn main() {
     if let Ok(v) = std::env::var("RANGE_SCALE") {
         o.range_scale = v.parse().unwrap();
     }
-    if a.len() == 7 {
-        o.start = Some([a[1], a[2], a[3], a[4], a[5], a[6]]);
+    if a.len() > 1 {
+        o.start = Some(a[1..].to_vec());
     }
     let set: Vec<ParameterSpec> = match std::env::var("SET") {
         Ok(names) => names

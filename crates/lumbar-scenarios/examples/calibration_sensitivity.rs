@@ -1,6 +1,6 @@
 //! Sensitivity of Table 8.1's calibration rows (0, 100, 400 lb) to each calibration parameter:
 //! every parameter at its lower and upper plausible bound, the others at their uncalibrated
-//! values. `cargo run --release -p lumbar-scenarios --example calibration_sensitivity [v1 .. v6]`
+//! values. `cargo run --release -p lumbar-scenarios --example calibration_sensitivity [one value per calibrate::PARAMETERS]`
 //! (with six values: the full table at those values instead).
 #![allow(clippy::unwrap_used, clippy::print_stdout)]
 
@@ -47,7 +47,7 @@ fn main() {
         .skip(1)
         .map(|a| a.parse().unwrap())
         .collect();
-    if args.len() == 6 {
+    if args.len() == PARAMETERS.len() {
         line("given", &args, &base, true);
         let s = apply(&base, &args).unwrap();
         let t = lumbar_scenarios::table_8_1::run(&s, &protocol()).unwrap();
@@ -72,7 +72,7 @@ fn main() {
     line("uncalibrated", &u, &base, false);
     for (i, p) in PARAMETERS.iter().enumerate() {
         for v in [p.lower, p.upper] {
-            let mut x = u;
+            let mut x = u.clone();
             x[i] = v;
             line(&format!("{} = {v}", p.name), &x, &base, false);
         }

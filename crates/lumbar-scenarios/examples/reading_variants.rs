@@ -1,12 +1,12 @@
 //! Table 8.1 under modelling readings that are not calibration parameters: the spinous tips
 //! moved posterior, the fascia area per level (3.37 in^2 at every level, or 3.37/5), the
-//! equalisation bracket. Prints every row for the calibrated values or six given values.
-//! `TIP_MM=10 FASCIA_SPLIT=1 BRACKET=0.5 cargo run --release -p lumbar-scenarios --example reading_variants [v1 .. v6]`
+//! equalisation bracket. Prints every row for the calibrated values or given values.
+//! `TIP_MM=10 FASCIA_SPLIT=1 BRACKET=0.5 cargo run --release -p lumbar-scenarios --example reading_variants [one value per calibrate::PARAMETERS]`
 #![allow(clippy::unwrap_used, clippy::print_stdout)]
 
 use lumbar_anatomy::Subject;
 use lumbar_geom::Vec2;
-use lumbar_scenarios::calibrate::{CALIBRATED_VALUES, apply, residuals};
+use lumbar_scenarios::calibrate::{CALIBRATED_VALUES, PARAMETERS, apply, residuals};
 use lumbar_scenarios::{REFERENCE_SUBJECT, equalise::Equalisation};
 
 fn env(name: &str) -> Option<f64> {
@@ -18,7 +18,7 @@ fn main() {
         .skip(1)
         .map(|a| a.parse().unwrap())
         .collect();
-    let values: Vec<f64> = if args.len() == 6 {
+    let values: Vec<f64> = if args.len() == PARAMETERS.len() {
         args
     } else {
         CALIBRATED_VALUES.to_vec()

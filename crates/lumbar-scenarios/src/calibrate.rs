@@ -193,7 +193,10 @@ pub const SPINOUS_TIP_OFFSET_MM: ParameterSpec = ParameterSpec {
              arm 50-75 mm it gives is checked in docs/validation.md)",
 };
 
-/// Every candidate examined (issue 6's list); [`PARAMETERS`] are the six calibrated.
+/// Every candidate examined (issue 6's list); [`PARAMETERS`] are the five calibrated. The hip
+/// joint centre and the hip-shoulder length keep their documented means: Table 8.1's equalised
+/// points hardly depend on them (calibration RMS 23.0-23.5% over the hip's 8-38 mm, 22.9% at
+/// 480 mm against 23.2% at 493 mm; docs/validation.md), so a fit would only push them to a bound.
 pub const CANDIDATES: [ParameterSpec; 8] = [
     HIP_ANTERIOR_MM,
     HIP_INFERIOR_MM,
@@ -206,8 +209,7 @@ pub const CANDIDATES: [ParameterSpec; 8] = [
 ];
 
 /// The calibrated parameters, in the order of `values` in [`apply`].
-pub const PARAMETERS: [ParameterSpec; 6] = [
-    HIP_ANTERIOR_MM,
+pub const PARAMETERS: [ParameterSpec; 5] = [
     BODY_MASS_KG,
     UPPER_BODY_COM_ANTERIOR_MM,
     UPPER_BODY_COM_HEIGHT_MM,
@@ -222,9 +224,9 @@ const SACRAL_LINE_MM: [(f64, f64); 2] = [(-23.5, 12.6), (-54.3, -28.4)];
 /// The values recorded in the calibrated reference subject (`fixtures/subjects/reference.toml`,
 /// written by `tools/build_reference_subject.py`'s CALIBRATED section), in the order of
 /// [`PARAMETERS`]: the result of [`calibrate`] with [`CalibrationOptions::default`] from the
-/// uncalibrated subject, rounded to 0.01 (all six lie at a bound of their ranges;
+/// uncalibrated subject, rounded to 0.01 (all five lie at a bound of their ranges;
 /// docs/validation.md).
-pub const CALIBRATED_VALUES: [f64; 6] = [8.0, 77.0, 25.0, 280.0, 54.3, 25.0];
+pub const CALIBRATED_VALUES: [f64; 5] = [77.0, 25.0, 280.0, 54.3, 25.0];
 
 /// The uncalibrated reference subject's body mass, kg.
 pub const UNCALIBRATED_BODY_MASS_KG: f64 = 75.0;
@@ -429,12 +431,12 @@ pub fn apply_set(
 }
 
 /// The uncalibrated values, in the order of [`PARAMETERS`].
-pub fn uncalibrated_values() -> [f64; 6] {
-    PARAMETERS.map(|p| p.uncalibrated)
+pub fn uncalibrated_values() -> Vec<f64> {
+    PARAMETERS.iter().map(|p| p.uncalibrated).collect()
 }
 
 /// How to run the fit.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CalibrationOptions {
     /// Objective evaluations allowed (each runs the three calibration rows: 24 equalised
     /// points).
@@ -442,7 +444,7 @@ pub struct CalibrationOptions {
     /// Stop a Nelder-Mead run when the simplex's objective values agree to this.
     pub tolerance: f64,
     /// Where to start, in the order of [`PARAMETERS`] (the uncalibrated values if `None`).
-    pub start: Option<[f64; 6]>,
+    pub start: Option<Vec<f64>>,
     /// The equalisation protocol ([`Equalisation::within_disc`] by default: the thesis's
     /// centers of reaction lie in the disc).
     pub protocol: Equalisation,
@@ -737,8 +739,8 @@ pub fn calibrate(
     calibrate_set(base, &PARAMETERS, options)
 }
 
-/// [`calibrate`] for any set of candidate parameters (`options.start`, if given, must have
-/// six values and is used only with six parameters).
+/// [`calibrate`] for any set of candidate parameters (`options.start`, if given, has one
+/// value per parameter).
 pub fn calibrate_set(
     base: &Subject,
     specs: &[ParameterSpec],
@@ -771,9 +773,16 @@ pub fn calibrate_set(
             &mut responder,
         )
     };
-    let start: Vec<f64> = match options.start {
-        Some(v) if specs.len() == v.len() => v.to_vec(),
-        _ => specs.iter().map(|p| p.uncalibrated).collect(),
+    let start: Vec<f64> = match &options.start {
+        Some(v) if specs.len() == v.len() => v.clone(),
+        Some(v) => {
+            return Err(bad(format!(
+                "{} start values given for {} parameters",
+                v.len(),
+                specs.len()
+            )));
+        }
+        None => specs.iter().map(|p| p.uncalibrated).collect(),
     };
     let mut u = to_unit(&start, &bounds);
     let mut best = f(&u);

@@ -90,25 +90,25 @@ fn check(weight_lb: f64, column: Column) {
 // ---- calibration rows (0, 100, 400 lb) ----
 
 #[test]
-#[ignore = "measured 2500 lb vs thesis 3101 (-19.4%): see docs/thesis-gaps.md"]
+#[ignore = "measured 2533 lb vs thesis 3101 (-18.3%): see docs/thesis-gaps.md"]
 fn calibration_row_400_lb_c5() {
     check(400.0, Column::C5);
 }
 
 #[test]
-#[ignore = "measured 4144 in-lb vs thesis 6526 (-36.5%): see docs/thesis-gaps.md"]
+#[ignore = "measured 4199 in-lb vs thesis 6526 (-35.7%): see docs/thesis-gaps.md"]
 fn calibration_row_400_lb_l5() {
     check(400.0, Column::L5);
 }
 
 #[test]
-#[ignore = "measured 2634 in-lb vs thesis 2137 (+23.3%): see docs/thesis-gaps.md"]
+#[ignore = "measured 2675 in-lb vs thesis 2137 (+25.2%): see docs/thesis-gaps.md"]
 fn calibration_row_400_lb_m5() {
     check(400.0, Column::M5);
 }
 
 #[test]
-#[ignore = "measured 76.8 psi vs thesis 69.7 (+10.2%): see docs/thesis-gaps.md"]
+#[ignore = "measured 78.0 psi vs thesis 69.7 (+12.0%): see docs/thesis-gaps.md"]
 fn calibration_row_400_lb_activity() {
     check(400.0, Column::Act);
 }
@@ -119,19 +119,19 @@ fn calibration_row_100_lb_c5() {
 }
 
 #[test]
-#[ignore = "measured 1418 in-lb vs thesis 2107 (-32.7%): see docs/thesis-gaps.md"]
+#[ignore = "measured 1438 in-lb vs thesis 2107 (-31.8%): see docs/thesis-gaps.md"]
 fn calibration_row_100_lb_l5() {
     check(100.0, Column::L5);
 }
 
 #[test]
-#[ignore = "measured 1138 in-lb vs thesis 951 (+19.6%): see docs/thesis-gaps.md"]
+#[ignore = "measured 1157 in-lb vs thesis 951 (+21.6%): see docs/thesis-gaps.md"]
 fn calibration_row_100_lb_m5() {
     check(100.0, Column::M5);
 }
 
 #[test]
-#[ignore = "measured 35.7 psi vs thesis 31.0 (+15.3%): see docs/thesis-gaps.md"]
+#[ignore = "measured 36.4 psi vs thesis 31.0 (+17.3%): see docs/thesis-gaps.md"]
 fn calibration_row_100_lb_activity() {
     check(100.0, Column::Act);
 }
@@ -162,49 +162,49 @@ fn calibration_row_0_lb_activity() {
 // ---- prediction rows (25, 50, 200, 300 lb) ----
 
 #[test]
-#[ignore = "measured 2018 lb vs thesis 2421 (-16.6%): see docs/thesis-gaps.md"]
+#[ignore = "measured 2047 lb vs thesis 2421 (-15.5%): see docs/thesis-gaps.md"]
 fn prediction_row_300_lb_c5() {
     check(300.0, Column::C5);
 }
 
 #[test]
-#[ignore = "measured 3297 in-lb vs thesis 5121 (-35.6%): see docs/thesis-gaps.md"]
+#[ignore = "measured 3344 in-lb vs thesis 5121 (-34.7%): see docs/thesis-gaps.md"]
 fn prediction_row_300_lb_l5() {
     check(300.0, Column::L5);
 }
 
 #[test]
-#[ignore = "measured 2088 in-lb vs thesis 1638 (+27.5%): see docs/thesis-gaps.md"]
+#[ignore = "measured 2123 in-lb vs thesis 1638 (+29.6%): see docs/thesis-gaps.md"]
 fn prediction_row_300_lb_m5() {
     check(300.0, Column::M5);
 }
 
 #[test]
-#[ignore = "measured 61.4 psi vs thesis 53.4 (+15.0%): see docs/thesis-gaps.md"]
+#[ignore = "measured 62.4 psi vs thesis 53.4 (+16.9%): see docs/thesis-gaps.md"]
 fn prediction_row_300_lb_activity() {
     check(300.0, Column::Act);
 }
 
 #[test]
-#[ignore = "measured 1507 lb vs thesis 1762 (-14.5%): see docs/thesis-gaps.md"]
+#[ignore = "measured 1528 lb vs thesis 1762 (-13.3%): see docs/thesis-gaps.md"]
 fn prediction_row_200_lb_c5() {
     check(200.0, Column::C5);
 }
 
 #[test]
-#[ignore = "measured 2433 in-lb vs thesis 3750 (-35.1%): see docs/thesis-gaps.md"]
+#[ignore = "measured 2467 in-lb vs thesis 3750 (-34.2%): see docs/thesis-gaps.md"]
 fn prediction_row_200_lb_l5() {
     check(200.0, Column::L5);
 }
 
 #[test]
-#[ignore = "measured 1526 in-lb vs thesis 1162 (+31.3%): see docs/thesis-gaps.md"]
+#[ignore = "measured 1551 in-lb vs thesis 1162 (+33.5%): see docs/thesis-gaps.md"]
 fn prediction_row_200_lb_m5() {
     check(200.0, Column::M5);
 }
 
 #[test]
-#[ignore = "measured 45.3 psi vs thesis 37.9 (+19.4%): see docs/thesis-gaps.md"]
+#[ignore = "measured 46.0 psi vs thesis 37.9 (+21.4%): see docs/thesis-gaps.md"]
 fn prediction_row_200_lb_activity() {
     check(200.0, Column::Act);
 }
@@ -215,7 +215,7 @@ fn prediction_row_50_lb_c5() {
 }
 
 #[test]
-#[ignore = "measured 842 in-lb vs thesis 1242 (-32.2%): see docs/thesis-gaps.md"]
+#[ignore = "measured 851 in-lb vs thesis 1242 (-31.5%): see docs/thesis-gaps.md"]
 fn prediction_row_50_lb_l5() {
     check(50.0, Column::L5);
 }
@@ -236,7 +236,7 @@ fn prediction_row_25_lb_c5() {
 }
 
 #[test]
-#[ignore = "measured 545 in-lb vs thesis 810 (-32.7%): see docs/thesis-gaps.md"]
+#[ignore = "measured 549 in-lb vs thesis 810 (-32.2%): see docs/thesis-gaps.md"]
 fn prediction_row_25_lb_l5() {
     check(25.0, Column::L5);
 }
@@ -262,7 +262,7 @@ fn spread(p: &lumbar_scenarios::table_8_1::TablePoint) -> f64 {
 /// at every one of the 7 x 8 points, recomputed from the compressions, with the L1/L2 center
 /// of reaction in the disc (ch. 6.2).
 #[test]
-#[ignore = "measured: the 7 erect (0 deg) points are not equalised within the disc (spread -0.077 at 400 lb to +0.103 at 0 lb); 49 of 56 are: see docs/thesis-gaps.md"]
+#[ignore = "measured: the 7 erect (0 deg) points are not equalised within the disc (spread -0.065 at 400 lb to +0.103 at 0 lb); 49 of 56 are: see docs/thesis-gaps.md"]
 fn all_56_points_are_equalised_to_a_spread_of_20_percent_within_0_05_percent() {
     let mut n = 0;
     let mut failed = Vec::new();
@@ -384,22 +384,35 @@ fn the_fixture_is_the_recorded_calibration_applied_to_itself() {
     );
 }
 
-/// Moving the hip 5 mm anterior moves every point 5 mm posterior relative to the hip.
+/// Moving the spinous tips 5 mm anterior moves exactly the seven tips, by exactly 5 mm, and
+/// no other point.
 #[test]
-fn apply_moves_the_hip_by_exactly_the_requested_distance() {
+fn apply_moves_the_spinous_tips_by_exactly_the_requested_distance() {
     let s = subject();
+    let i = PARAMETERS
+        .iter()
+        .position(|p| p.name == "spinous_tip_offset_mm")
+        .unwrap();
     let mut v = CALIBRATED_VALUES;
-    v[0] += 5.0;
+    v[i] -= 5.0;
     let moved = apply(s, &v).unwrap();
     let base = apply(s, &CALIBRATED_VALUES).unwrap();
+    let mut tips = 0;
     for (a, b) in base.points().iter().zip(moved.points()) {
         let d = b.upright - a.upright;
-        assert!(
-            (d.x - 5.0 / 25.4).abs() < 1e-12 && d.y.abs() < 1e-12,
-            "{}",
-            a.name
-        );
+        if a.name.ends_with("_SP_tip_est") {
+            tips += 1;
+            // +x is posterior: 5 mm less offset is 5 mm anterior.
+            assert!(
+                (d.x + 5.0 / 25.4).abs() < 1e-12 && d.y.abs() < 1e-12,
+                "{}",
+                a.name
+            );
+        } else {
+            assert!(d.x == 0.0 && d.y == 0.0, "{} moved by {d:?}", a.name);
+        }
     }
+    assert_eq!(tips, 7);
 }
 
 #[test]
@@ -411,7 +424,7 @@ fn apply_refuses_values_outside_the_plausible_ranges() {
         v[i] = PARAMETERS[i].lower - 1.0;
         assert!(apply(subject(), &v).is_err(), "{}", PARAMETERS[i].name);
     }
-    assert!(apply(subject(), &CALIBRATED_VALUES[..5]).is_err());
+    assert!(apply(subject(), &CALIBRATED_VALUES[..4]).is_err());
 }
 
 /// A short fit started at the recorded values does not find a better point: on a small
@@ -420,7 +433,7 @@ fn apply_refuses_values_outside_the_plausible_ranges() {
 fn a_short_fit_from_the_recorded_values_does_not_improve_on_them() {
     let options = CalibrationOptions {
         max_evaluations: 14,
-        start: Some(CALIBRATED_VALUES),
+        start: Some(CALIBRATED_VALUES.to_vec()),
         ..CalibrationOptions::default()
     };
     let report = calibrate(subject(), &options).unwrap();
@@ -431,7 +444,7 @@ fn a_short_fit_from_the_recorded_values_does_not_improve_on_them() {
         0,
     )
     .unwrap();
-    assert!(report.evaluations <= 14 + 7);
+    assert!(report.evaluations <= 14 + PARAMETERS.len() + 1);
     // The recorded values are rounded to 0.01: allow the fit 0.1% of improvement.
     assert!(
         report.calibration_rms >= recorded.calibration_rms * (1.0 - 1e-3),
