@@ -8,10 +8,13 @@
 use lumbar_anatomy::{Level, MuscleGroup, PerLevel, Subject};
 use lumbar_geom::{Angle, Pounds};
 use lumbar_scenarios::REFERENCE_SUBJECT;
-use lumbar_scenarios::calibrate::is_calibration_row;
+use lumbar_scenarios::calibrate::{equalised_results, is_calibration_row};
 use lumbar_scenarios::equalise::Equalisation;
+use lumbar_scenarios::equalise::fractions;
 use lumbar_scenarios::response::PreparedPosture;
-use lumbar_scenarios::table_8_1::{Table, run};
+use lumbar_scenarios::response::Responder;
+use lumbar_scenarios::table_8_1::{FLEXION_DEG, Table, run, thesis_rows};
+use lumbar_statics::Weights;
 
 fn pct(a: f64, b: f64) -> String {
     format!("{:+.1}%", 100.0 * (a / b - 1.0))
@@ -23,7 +26,8 @@ fn markdown(t: &Table) {
     );
     println!("| ---: | --- | --- | --- | --- | --- |");
     for r in &t.rows {
-        let (o, h) = (r.results, r.thesis);
+        // Maxima over the equalised points, as the calibration and the tests take them.
+        let (o, h) = (equalised_results(r), r.thesis);
         println!(
             "| {} | {} | {:.0} / {:.0} ({}) | {:.0} / {:.0} ({}) | {:.0} / {:.0} ({}) | {:.1} / {:.1} ({}) |",
             r.weight_lb,
@@ -78,11 +82,22 @@ fn main() {
             let top = r
                 .points
                 .iter()
+                .filter(|p| p.equalised)
                 .max_by(|a, b| act(a).total_cmp(&act(b)))
                 .unwrap();
+            let erect = &r.points[0];
+            println!(
+                "{:>4} lb erect: equalised {}, spread {:.3}, L1 fraction {:+.2}, K {:?}",
+                r.weight_lb,
+                erect.equalised,
+                erect.spread,
+                erect.fields.reaction_fraction[0],
+                erect.fields.activity_psi.map(|k| (k * 10.0).round() / 10.0)
+            );
             let g = (0..7)
                 .max_by(|&i, &j| top.fields.activity_psi[i].total_cmp(&top.fields.activity_psi[j]))
                 .unwrap();
+            let eq = equalised_results(r);
             println!(
                 "{:>4} lb: max C5 at {} deg, L5 at {}, M5 at {}, Act at {} ({}); M5/Act {:.1} in-lb/psi (thesis {:.1}); not equalised at {:?} deg; |f1| > 0.4 at {:?} deg",
                 r.weight_lb,
@@ -91,7 +106,7 @@ fn main() {
                 argmax(&|p| -p.fields.muscle_moment_inlb[4]),
                 top.flexion_deg,
                 MuscleGroup::ALL[g],
-                r.results.m5_inlb / r.results.max_activity_psi,
+                eq.m5_inlb / eq.max_activity_psi,
                 r.thesis.m5_inlb / r.thesis.max_activity_psi,
                 r.points
                     .iter()
@@ -123,6 +138,48 @@ fn main() {
                 max_k[g.index()]
             );
         }
+    }
+    // Roots of g(x) = C5/C1 - 1.2 over the whole +/-1.5 bracket, 61 scan points, every point.
+    let (rows, p4, p5) = thesis_rows();
+    let mut counts = std::collections::BTreeMap::new();
+    let mut responder = Responder::new();
+    for r in &rows {
+        let w = Weights::new([r.p1, r.p2, r.p3, p4, p5]).unwrap();
+        for deg in FLEXION_DEG {
+            let prepared = PreparedPosture::new(
+                &s,
+                Angle::from_degrees(r.alpha0_deg),
+                Angle::from_degrees(deg),
+            )
+            .unwrap();
+            let mut prev: Option<f64> = None;
+            let mut roots = Vec::new();
+            for i in 0..=60 {
+                let x = -1.5 + 0.05 * f64::from(i);
+                let Ok(resp) =
+                    responder.respond(&prepared, &fractions(x, 0.4), Pounds(r.weight_lb), &w, None)
+                else {
+                    prev = None;
+                    continue;
+                };
+                let c = resp.evaluation.compression_lb;
+                let g = c[Level::L5] / c[Level::L1] - 1.2;
+                if let Some(pg) = prev
+                    && (pg > 0.0) != (g > 0.0)
+                {
+                    roots.push(x - 0.025);
+                }
+                prev = Some(g);
+            }
+            counts
+                .entry(roots.len())
+                .or_insert_with(Vec::new)
+                .push(format!("{} lb {deg}: {roots:.2?}", r.weight_lb));
+        }
+    }
+    println!("\nsign changes of C5/C1 - 1.2 over |f1| <= 1.5 (61 scan points):");
+    for (n, pts) in &counts {
+        println!("  {n} root(s) at {} points: {}", pts.len(), pts.join("; "));
     }
     // Upright lever arms about the disc centres (f = 0 at every level).
     let prepared =
