@@ -91,6 +91,11 @@ const PIVOT_TINY: f64 = 1e-14;
 const STEP_TINY: f64 = 1e-12;
 /// The projected gradient counts as zero below this times `|J'g|`.
 const STATIONARY_TINY: f64 = 1e-14;
+/// The crash adds a row violated by more than this times `1 + |b| + |a| |x|`: far above the
+/// rounding of `a'x`, far below the feasibility tolerance, so that the point it hands over
+/// is feasible to rounding, not just to tolerance (a row left violated by 1e-9 would move x by
+/// ~1e-6 on an ill-conditioned degenerate vertex).
+const CRASH_TINY: f64 = 1e-12;
 /// Zero-length steps in a row before the anti-cycling (Bland) rule takes over.
 const DEGENERATE_RUN: usize = 3;
 /// Residuals are recomputed from scratch (not updated) every this many iterations.
@@ -904,7 +909,9 @@ impl Workspace {
             return Status::Infeasible { violation: viol };
         }
 
-        let (mut worst, mut worst_k) = self.most_violated(pb, st);
+        let ftol = st.feasibility_tolerance;
+        let xs = norm_inf(&self.x[..n]);
+        let (mut worst, mut worst_k) = self.most_violated(pb, CRASH_TINY, xs);
         // Crash (not in appendix D): while the minimiser on the working set violates a row,
         // add the most violated one and move to the new minimiser, as long as the rows stay
         // independent and fewer than n. Along the way x is not feasible, so this is a guess of
@@ -923,6 +930,11 @@ impl Workspace {
                 self.jt_normal(pb, k, false);
                 !self.independent(dep)
             };
+            if stuck && self.most_violated(pb, ftol, 0.0).1 == NOT_IN {
+                // only violations within the feasibility tolerance are left: x is feasible
+                worst_k = NOT_IN;
+                break;
+            }
             if stuck {
                 // No room for the violated row: release the member with the most negative
                 // multiplier (it is not in the optimal working set) and move to the minimiser
@@ -942,7 +954,8 @@ impl Workspace {
                     return Status::NumericalBreakdown;
                 }
                 self.residuals(pb);
-                (worst, worst_k) = self.most_violated(pb, st);
+                let xs = norm_inf(&self.x[..n]);
+                (worst, worst_k) = self.most_violated(pb, CRASH_TINY, xs);
                 continue;
             }
             // The new minimiser is x + tau z with z = J2 J2'a_k (G-conjugate to the working
@@ -962,11 +975,14 @@ impl Workspace {
             }
             self.add_column_with(k, true);
             self.iterations += 1;
-            (worst, worst_k) = self.crash_move(pb, st, tau);
+            (worst, worst_k) = self.crash_move(pb, CRASH_TINY, tau);
             if worst_k != NOT_IN && worst < best {
                 (best, best_k) = (worst, worst_k);
                 self.x_save[..n].copy_from_slice(&self.x[..n]);
             }
+        }
+        if worst_k != NOT_IN && self.most_violated(pb, ftol, 0.0).1 == NOT_IN {
+            worst_k = NOT_IN; // what is left is within the feasibility tolerance
         }
         if worst_k != NOT_IN {
             // the crash failed: phase 1 from the least violated point it saw
@@ -1001,13 +1017,13 @@ impl Workspace {
 
     /// The most violated inequality-like row off the working set, beyond the feasibility
     /// tolerance: `(violation, k)`, `k = NOT_IN` if none.
-    fn most_violated(&self, pb: &Problem, st: &Settings) -> (f64, usize) {
+    fn most_violated(&self, pb: &Problem, rel: f64, xs: f64) -> (f64, usize) {
         let (n, me, mi) = (self.n, self.me, self.mi);
         let mut worst = 0.0_f64;
         let mut worst_k = NOT_IN;
-        let ftol = st.feasibility_tolerance;
+        let anorm = &self.anorm;
         let mut check = |k: usize, r: f64, b: f64| {
-            if r < -ftol * (1.0 + b.abs()) && -r > worst {
+            if r < -rel * (1.0 + b.abs() + xs * anorm[k]) && -r > worst {
                 worst = -r;
                 worst_k = k;
             }
@@ -1039,12 +1055,12 @@ impl Workspace {
     /// One pass for a crash move: `x += tau p`, each residual off the working set updated
     /// by `tau a_i'p`, and the most violated row found (`step`, `ratio_test` and
     /// `most_violated` fused: the crash needs no ratio test).
-    fn crash_move(&mut self, pb: &Problem, st: &Settings, tau: f64) -> (f64, usize) {
+    fn crash_move(&mut self, pb: &Problem, rel: f64, tau: f64) -> (f64, usize) {
         let (n, me, mi) = (self.n, self.me, self.mi);
-        let ftol = st.feasibility_tolerance;
         for i in 0..n {
             self.x[i] += tau * self.p[i];
         }
+        let xs = norm_inf(&self.x[..n]);
         let p = &self.p[..n];
         let mut worst = 0.0_f64;
         let mut worst_k = NOT_IN;
@@ -1055,11 +1071,16 @@ impl Workspace {
         let rows = self.res[me..me + mi]
             .iter_mut()
             .zip(&self.ap[me..me + mi])
-            .zip(&pb.ineq_lower);
-        for (i, ((r, &az), &b)) in rows.enumerate() {
+            .zip(&pb.ineq_lower)
+            .zip(&self.anorm[me..me + mi]);
+        for (i, (((r, &az), &b), &an)) in rows.enumerate() {
             let v = *r + tau * az;
             *r = v;
-            let score = if v < -ftol * (1.0 + b.abs()) { -v } else { 0.0 };
+            let score = if v < -rel * (1.0 + b.abs() + xs * an) {
+                -v
+            } else {
+                0.0
+            };
             if score > worst {
                 worst = score;
                 worst_k = me + i;
@@ -1068,7 +1089,11 @@ impl Workspace {
         // Bound residuals straight from x (exact, and again no branch on membership).
         let x = &self.x[..n];
         let mut check = |k: usize, r: f64, b: f64| {
-            let score = if r < -ftol * (1.0 + b.abs()) { -r } else { 0.0 };
+            let score = if r < -rel * (1.0 + b.abs() + xs) {
+                -r
+            } else {
+                0.0
+            };
             if score > worst {
                 worst = score;
                 worst_k = k;

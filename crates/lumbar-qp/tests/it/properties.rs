@@ -129,7 +129,7 @@ proptest! {
         let (xb, fb) = brute_force(&p).expect("feasible by construction");
         let f = p.objective(&x);
         prop_assert!((f - fb).abs() <= 1e-9 * fb.abs().max(1.0), "f = {}, brute force {}", f, fb);
-        prop_assert!(rel_diff(&x, &xb) <= 1e-7, "x {:?} brute force {:?}", x, xb);
+        prop_assert!(rel_diff(&x, &xb) <= 1e-8, "x {:?} brute force {:?}", x, xb);
     }
 
     /// Degenerate problems (duplicated, dependent, weakly active rows; more active rows than
@@ -144,7 +144,7 @@ proptest! {
         let (status, x, s) = ours(&p);
         prop_assert_eq!(status, Status::Optimal);
         assert_kkt(&p, &s, KKT_REL);
-        prop_assert!(rel_diff(&x, &x_star) <= 1e-7, "x {:?} x* {:?}", x, x_star);
+        prop_assert!(rel_diff(&x, &x_star) <= 1e-8, "x {:?} x* {:?}", x, x_star);
         if p.all_ineq_rows().len() + p.eq.len() <= 12 {
             let (_, fb) = brute_force(&p).expect("x* is feasible");
             let f = p.objective(&x);
