@@ -41,10 +41,18 @@ pub(crate) struct SweepArgs {
     subject: Option<PathBuf>,
     /// The loads held in the hands, lb: FROM:TO:STEP (TO - FROM a whole number of steps) or
     /// one number.
-    #[arg(long = "loads-lb", required_unless_present = "scenario")]
+    #[arg(
+        long = "loads-lb",
+        allow_hyphen_values = true,
+        required_unless_present = "scenario"
+    )]
     loads_lb: Option<String>,
     /// The flexion angles ALPHA, degrees: FROM:TO:STEP or one number.
-    #[arg(long = "angles-deg", required_unless_present = "scenario")]
+    #[arg(
+        long = "angles-deg",
+        allow_hyphen_values = true,
+        required_unless_present = "scenario"
+    )]
     angles_deg: Option<String>,
     /// ALPHA_0, degrees, the same at every load.
     #[arg(
@@ -62,7 +70,7 @@ pub(crate) struct SweepArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         required_unless_present = "scenario"
     )]
     weights: Option<Vec<f64>>,
@@ -75,7 +83,7 @@ pub(crate) struct SweepArgs {
     equalise: bool,
     /// Fixed centers of reaction f1,...,f5 (fractions of the disc depth, positive anterior,
     /// L1/L2 first; default 0, the disc centres).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     reaction: Option<Vec<f64>>,
     /// Read everything but --threads, --start and --out from a scenario file with a [sweep]
     /// section (docs/cli.md).

@@ -4,6 +4,7 @@
 mod check;
 mod draw;
 mod model;
+mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
