@@ -70,6 +70,9 @@ pub struct Problem {
     pub(crate) ineq_lower: Vec<f64>,
     /// `|a_i|` of each inequality row (scales the ratio test and the release rule).
     pub(crate) ineq_norms: Vec<f64>,
+    /// For a row with a single nonzero (`K_j >= 0` written as a row): `(j, a_ij)`; else
+    /// `(usize::MAX, 0)`. Its `J'a` is then one scaled row of `J`, not `n` dot products.
+    pub(crate) ineq_unit: Vec<(usize, f64)>,
     pub(crate) lower: Vec<f64>,
     pub(crate) upper: Vec<f64>,
 }
@@ -189,6 +192,7 @@ impl Problem {
             ineq_by_var: Vec::new(),
             ineq_lower: Vec::new(),
             ineq_norms: Vec::new(),
+            ineq_unit: Vec::new(),
             lower: vec![f64::NEG_INFINITY; n],
             upper: vec![f64::INFINITY; n],
         })
@@ -243,6 +247,17 @@ impl Problem {
         check_finite_vec("inequalities.lower", &lower)?;
         self.ineq_normals = transposed(matrix);
         self.ineq_norms = row_norms(&self.ineq_normals, n);
+        self.ineq_unit = self
+            .ineq_normals
+            .chunks_exact(n)
+            .map(|a| {
+                let mut nz = a.iter().enumerate().filter(|(_, v)| **v != 0.0);
+                match (nz.next(), nz.next()) {
+                    (Some((j, &v)), None) => (j, v),
+                    _ => (usize::MAX, 0.0),
+                }
+            })
+            .collect();
         let rows = matrix.nrows();
         self.ineq_by_var = (0..rows * n)
             .map(|k| matrix[(k % rows, k / rows)])

@@ -529,6 +529,9 @@ impl Workspace {
         let e = if elastic { 1.0 } else { 0.0 };
         let (row, sign, var) = match kind {
             Kind::Eq(i) => (Some(&pb.eq_normals[i * n..i * n + n]), 0.0, 0),
+            Kind::Ineq(i) if pb.ineq_unit[i].0 != usize::MAX => {
+                (None, pb.ineq_unit[i].1, pb.ineq_unit[i].0)
+            }
             Kind::Ineq(i) => (Some(&pb.ineq_normals[i * n..i * n + n]), 0.0, 0),
             Kind::Lo(j) => (None, 1.0, j),
             Kind::Up(j) => (None, -1.0, j),
