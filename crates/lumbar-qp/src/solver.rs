@@ -176,6 +176,8 @@ struct Workspace {
     x_save: Vec<f64>,
     /// Householder scratch
     hh: Vec<f64>,
+    /// `|d2|^2` of the last `independent` check
+    tail2: f64,
     // kept between solves (see `run`)
     cache_g: Vec<f64>,
     cache_eq: Vec<f64>,
@@ -565,10 +567,12 @@ impl Workspace {
     }
 
     /// Whether `dk` has a part outside the span of the working set.
-    fn independent(&self, tol: f64) -> bool {
+    /// Also keeps `|d2|^2` (the part outside the span) for the add and the crash step.
+    fn independent(&mut self, tol: f64) -> bool {
         let nd = self.nd;
         let tail: f64 = self.dk[self.t..nd].iter().map(|v| v * v).sum();
         let head: f64 = self.dk[..self.t].iter().map(|v| v * v).sum();
+        self.tail2 = tail;
         tail > tol * tol * (tail + head) && tail > 0.0
     }
 
@@ -587,7 +591,7 @@ impl Workspace {
             // square roots (at n = 7 the two measured the same within noise; the reflection
             // is kept for larger n). J diag(I, H) still has J'GJ = I.
             let d2 = &mut self.dk[t..nd];
-            let sigma = d2.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let sigma = self.tail2.sqrt(); // |d2|, from `independent`, which every add follows
             let alpha = if d2[0] >= 0.0 { -sigma } else { sigma };
             d2[0] -= alpha;
             let vtv = dot(d2, d2);
@@ -966,10 +970,9 @@ impl Workspace {
             // primal half of a Goldfarb-Idnani step, O(n^2 + m n) instead of a fresh solve.
             let (t, ld) = (self.t, self.ld);
             self.p[..n].fill(0.0);
-            let mut az = 0.0;
+            let az = self.tail2; // a_k'z = |J2'a_k|^2
             for c in t..n {
                 let coef = self.dk[c];
-                az += coef * coef;
                 axpy(coef, &self.j[c * ld..c * ld + n], &mut self.p[..n]);
             }
             let tau = -self.res[k] / az;
