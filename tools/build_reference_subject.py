@@ -72,7 +72,7 @@ def rng(quantity, level=""):
 # hip joint centre and the hip-shoulder length keep their plausible_ranges.csv means (Table
 # 8.1's equalised points hardly depend on them).
 # `--uncalibrated PATH` writes the uncalibrated subject (CALIBRATED = None) to PATH instead.
-CALIBRATION_COMMAND = "lumbar calibrate (lumbar_scenarios::calibrate, CalibrationOptions::default(): Nelder-Mead, 12 relative errors of the 0, 100, 400 lb rows of Table 8.1)"
+CALIBRATION_COMMAND = "lumbar calibrate, lumbar_scenarios::calibrate defaults: Nelder-Mead on the 12 relative errors of the 0, 100, 400 lb rows of Table 8.1"
 CALIBRATED = {
     # name: (value, lower, upper, source of the range)
     "body_mass_kg": (77.0, 57.2, 77.0, "BMI 18.5-24.9 at the ANSUR II stature 1758 mm of plausible_ranges.csv hip_shoulder_length (DERIVED)"),
@@ -307,7 +307,7 @@ w("# centre in the same coordinates, and the loader moves the origin there (appe
 w("schema = 1")
 w('name = "reference"')
 if CALIBRATED:
-    w(f'description = "Adult male ({BODY_MASS_KG} kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables, CALIBRATED (lumbar calibrate) to the 0, 100, 400 lb rows of Table 8.1; see docs/reference-subject.md"')
+    w(f'description = "Adult male ({BODY_MASS_KG} kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables, CALIBRATED (lumbar calibrate, five parameters) to the 0, 100, 400 lb rows of Table 8.1; see docs/reference-subject.md"')
 else:
     w('description = "Adult male (75 kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables; see docs/reference-subject.md"')
 w("")

@@ -414,7 +414,7 @@ pub fn apply_set(
             // Point edits are in the base's frame; the hip moves last.
             d.move_hip_joint_centre(hip_delta);
             d.note(&format!(
-                "CALIBRATED (lumbar calibrate): {}",
+                "CALIBRATED (lumbar calibrate, calibrate::apply): {}",
                 specs
                     .iter()
                     .zip(values)

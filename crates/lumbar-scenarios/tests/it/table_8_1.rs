@@ -378,7 +378,7 @@ fn the_fixture_is_the_recorded_calibration_applied_to_itself() {
     }
     assert!((s.load().hip_shoulder_length.0 - again.load().hip_shoulder_length.0).abs() <= 1e-4);
     assert!(
-        s.description().contains("CALIBRATED (lumbar calibrate)"),
+        s.description().contains("CALIBRATED (lumbar calibrate, "),
         "{}",
         s.description()
     );
