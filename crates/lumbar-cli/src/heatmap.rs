@@ -176,6 +176,8 @@ impl Heatmap {
             chart
                 .configure_mesh()
                 .disable_mesh()
+                .label_style(("sans-serif", 12))
+                .axis_desc_style(("sans-serif", 14))
                 .x_desc(&self.x_label)
                 .y_desc(&self.y_label)
                 .draw()
@@ -232,13 +234,15 @@ impl Heatmap {
                 .margin_top(46)
                 .margin_bottom(58)
                 .margin_right(8)
-                .y_label_area_size(70)
+                .y_label_area_size(76)
                 .build_cartesian_2d(0.0..1.0, vmin..vmax)
                 .map_err(|x| e(&x))?;
             scale
                 .configure_mesh()
                 .disable_mesh()
                 .disable_x_axis()
+                .y_label_style(("sans-serif", 12))
+                .axis_desc_style(("sans-serif", 14))
                 .y_desc(&self.value_label)
                 .draw()
                 .map_err(|x| e(&x))?;

@@ -302,18 +302,29 @@ pub(crate) fn run(args: &SweepArgs) -> Result<(), CliError> {
         b.finish_and_clear();
     }
 
-    io::create_dir(&args.out)?;
+    // Everything is computed before the first file is written.
+    let plots = plots(&result).map_err(|p| argument("--out", p))?;
     let header = Header::new(&spec, &subject_name, &result);
-    let chunks = pool.install(|| csv_rows(&result));
-    write_streamed(&args.out.join("points.csv"), &csv_header(), &chunks, "")?;
-    let chunks = pool.install(|| json_rows(&result));
     let head = format!(
         "{},\n\"points\": [\n",
         json_text(&header).trim_end_matches('}')
     );
-    write_streamed(&args.out.join("points.json"), &head, &chunks, "\n]}\n")?;
-    drop(chunks);
-    let plots = plots(&result).map_err(|p| argument("--out", p))?;
+    io::create_dir(&args.out)?;
+    // The two big files are formatted (row by row, in parallel) and written side by side.
+    let (csv, json) = pool.install(|| {
+        rayon::join(
+            || {
+                let rows = csv_rows(&result);
+                write_streamed(&args.out.join("points.csv"), &csv_header(), &rows, "")
+            },
+            || {
+                let rows = json_rows(&result);
+                write_streamed(&args.out.join("points.json"), &head, &rows, "\n]}\n")
+            },
+        )
+    });
+    csv?;
+    json?;
     for (name, svg) in &plots {
         io::write_atomic(&args.out.join(name), svg.as_bytes())?;
     }
@@ -344,7 +355,7 @@ pub(crate) fn run(args: &SweepArgs) -> Result<(), CliError> {
 
 /// Writes a head, the chunks and a tail through a temporary file in the same directory and a
 /// rename (as `io::write_atomic`, without holding the whole file in memory twice).
-fn write_streamed(path: &Path, head: &str, chunks: &[String], tail: &str) -> Result<(), CliError> {
+fn write_streamed(path: &Path, head: &str, chunks: &[Vec<u8>], tail: &str) -> Result<(), CliError> {
     let err = |source| CliError::Write {
         path: path.to_owned(),
         source,
@@ -360,7 +371,7 @@ fn write_streamed(path: &Path, head: &str, chunks: &[String], tail: &str) -> Res
         let mut f = std::io::BufWriter::with_capacity(1 << 20, fs::File::create(&tmp)?);
         f.write_all(head.as_bytes())?;
         for c in chunks {
-            f.write_all(c.as_bytes())?;
+            f.write_all(c)?;
         }
         f.write_all(tail.as_bytes())?;
         let f = f.into_inner().map_err(|e| e.into_error())?;
@@ -464,18 +475,19 @@ fn json_point(p: &SweepPoint) -> JsonPoint<'_> {
 }
 
 /// The rows of the grid, one string per load row (formatted in parallel, joined in order).
-fn json_rows(run: &SweepRun) -> Vec<String> {
+fn json_rows(run: &SweepRun) -> Vec<Vec<u8>> {
     let n = run.angles_deg.len();
     let total = run.points.len();
     run.points
         .par_chunks(n.max(1))
         .enumerate()
         .map(|(i, row)| {
-            let mut s = String::with_capacity(row.len() * 1400);
+            let mut s = Vec::with_capacity(row.len() * 1500);
             for (j, p) in row.iter().enumerate() {
-                s.push_str(&json_text(&json_point(p)));
+                // Plain data with string keys and finite numbers serialises.
+                let _ = serde_json::to_writer(&mut s, &json_point(p));
                 if i * n + j + 1 < total {
-                    s.push_str(",\n");
+                    s.extend_from_slice(b",\n");
                 }
             }
             s
@@ -544,43 +556,51 @@ fn fields_arrays(f: &PointFields) -> [&[f64]; 9] {
     ]
 }
 
-fn csv_point(s: &mut String, p: &SweepPoint) {
-    let _ = write!(
-        s,
-        "{},{},{},{},",
-        p.load_lb,
-        p.flexion_deg,
-        p.alpha0_deg,
-        p.outcome.status().name()
-    );
+/// Appends a number as JSON writes it (shortest round-trip digits, exponent for very small or
+/// large values): the CSV and the JSON carry the same text for the same number.
+fn number(s: &mut Vec<u8>, x: f64) {
+    // Writing a finite f64 into a Vec cannot fail.
+    let _ = serde_json::to_writer(&mut *s, &x);
+}
+
+fn csv_point(s: &mut Vec<u8>, p: &SweepPoint) {
+    for x in [p.load_lb, p.flexion_deg, p.alpha0_deg] {
+        number(s, x);
+        s.push(b',');
+    }
+    s.extend_from_slice(p.outcome.status().name().as_bytes());
+    s.push(b',');
     if let Some(e) = p.outcome.error() {
-        s.push_str(&csv_quote(e));
+        s.extend_from_slice(csv_quote(e).as_bytes());
     }
     match p.outcome.values() {
         Some(v) => {
             let _ = write!(s, ",{},", v.within_thesis_range);
             if let Some(x) = v.spread {
-                let _ = write!(s, "{x:?}");
+                number(s, x);
             }
             for arr in fields_arrays(&v.fields) {
-                for x in arr {
-                    let _ = write!(s, ",{x:?}");
+                for &x in arr {
+                    s.push(b',');
+                    number(s, x);
                 }
             }
+            s.push(b',');
+            number(s, v.objective);
             let active: Vec<String> = v.active.iter().map(|&k| describe(k)).collect();
-            let _ = write!(s, ",{:?},{}", v.objective, csv_quote(&active.join("; ")));
+            let _ = write!(s, ",{}", csv_quote(&active.join("; ")));
         }
         // within_thesis_range, spread, 47 fields, objective, active_constraints: empty.
-        None => s.push_str(&",".repeat(2 + 47 + 2)),
+        None => s.extend_from_slice(",".repeat(2 + 47 + 2).as_bytes()),
     }
     let _ = writeln!(s, ",{},{}", p.qp_solves, p.from_neighbour);
 }
 
-fn csv_rows(run: &SweepRun) -> Vec<String> {
+fn csv_rows(run: &SweepRun) -> Vec<Vec<u8>> {
     run.points
         .par_chunks(run.angles_deg.len().max(1))
         .map(|row| {
-            let mut s = String::with_capacity(row.len() * 1000);
+            let mut s = Vec::with_capacity(row.len() * 1100);
             for p in row {
                 csv_point(&mut s, p);
             }

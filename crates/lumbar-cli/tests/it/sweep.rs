@@ -138,10 +138,13 @@ fn fixed_centers_grid_has_every_point_and_field_and_agrees_with_solve() {
     }
     // Load-major order: loads 0, 50, 100, each with angles 0..40.
     let (l, a) = (col(&header, "load_lb"), col(&header, "flexion_deg"));
-    let order: Vec<(String, String)> = rows.iter().map(|r| (r[l].clone(), r[a].clone())).collect();
-    assert_eq!(order[0], ("0".into(), "0".into()));
-    assert_eq!(order[4], ("0".into(), "40".into()));
-    assert_eq!(order[5], ("50".into(), "0".into()));
+    let order: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r[l].parse().unwrap(), r[a].parse().unwrap()))
+        .collect();
+    assert_eq!(order[0], (0.0, 0.0));
+    assert_eq!(order[4], (0.0, 40.0));
+    assert_eq!(order[5], (50.0, 0.0));
     let status = col(&header, "status");
     assert!(rows.iter().all(|r| r[status] == "optimal"));
 

@@ -1,0 +1,79 @@
+//! Criterion benchmark of a dense sweep (lumbar_scenarios::sweep): an equalised grid of 21 loads
+//! (0 to 400 lb by 20) x 141 angles (0 to 70 deg by 0.5), ALPHA_0 from Table 8.1, on the
+//! reference subject. Peers side by side: the rows one after another on one thread with the
+//! neighbour start, the same with the full protocol at every point, and `sweep::run` (rows in
+//! parallel on rayon's global pool, one thread per core). The fixed-centers grid (one QP per
+//! point) is the floor.
+#![allow(clippy::unwrap_used)]
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use lumbar_anatomy::Subject;
+use lumbar_scenarios::REFERENCE_SUBJECT;
+use lumbar_scenarios::equalise::Equalisation;
+use lumbar_scenarios::scenario::Reaction;
+use lumbar_scenarios::sweep::{self, Alpha0, Axis, Start, SweepSpec};
+use lumbar_statics::Weights;
+
+fn spec(reaction: Reaction, start: Start) -> SweepSpec {
+    SweepSpec {
+        loads_lb: Axis::new(0.0, 400.0, 20.0).unwrap(),
+        angles_deg: Axis::new(0.0, 70.0, 0.5).unwrap(),
+        alpha0: Alpha0::from_table_8_1(),
+        weights: Weights::new([0.0555, 0.0555, 0.0625, 1.0, 1.0]).unwrap(),
+        t_lim: None,
+        reaction,
+        start,
+    }
+}
+
+fn sequential(subject: &Subject, spec: &SweepSpec) -> usize {
+    (0..spec.loads_lb.len())
+        .map(|i| sweep::run_row(subject, spec, i).len())
+        .sum()
+}
+
+fn benches(c: &mut Criterion) {
+    let subject = Subject::from_toml_str(REFERENCE_SUBJECT).unwrap();
+    let equalised = Reaction::Equalise(Equalisation::default());
+    let fixed = Reaction::Fractions([0.0; 5]);
+    let mut group = c.benchmark_group("sweep_2961_points");
+    group.sample_size(10);
+    let cases = [
+        (
+            "equalised_neighbour_sequential",
+            spec(equalised.clone(), Start::Neighbour),
+            false,
+        ),
+        (
+            "equalised_full_protocol_sequential",
+            spec(equalised.clone(), Start::FullProtocol),
+            false,
+        ),
+        (
+            "equalised_neighbour_parallel",
+            spec(equalised, Start::Neighbour),
+            true,
+        ),
+        (
+            "fixed_centers_sequential",
+            spec(fixed, Start::Neighbour),
+            false,
+        ),
+    ];
+    for (name, spec, parallel) in &cases {
+        spec.validate(&subject).unwrap();
+        let points = spec.loads_lb.len() * spec.angles_deg.len();
+        group.throughput(criterion::Throughput::Elements(points as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(name), spec, |b, spec| {
+            if *parallel {
+                b.iter(|| sweep::run(&subject, spec, &|_| {}).unwrap().points.len())
+            } else {
+                b.iter(|| sequential(&subject, spec))
+            }
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(sweep_benches, benches);
+criterion_main!(sweep_benches);
