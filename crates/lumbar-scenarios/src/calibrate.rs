@@ -1,22 +1,32 @@
 //! Calibration of the reference subject against Table 8.1 (issue 6).
 //!
-//! The thesis's subject is lost; the reference subject is rebuilt from public data. A few
-//! scalar parameters that the public data does not fix are fitted to the **0, 100 and 400 lb
-//! rows** of Table 8.1 only (the calibration rows); the 25, 50, 200 and 300 lb rows are then
-//! predictions. Every parameter has a plausible range with its source
-//! (`../shared/data/anatomy/plausible_ranges.csv`, `SOURCES.md`) and the fit stays inside it.
+//! The thesis's subject is lost; the reference subject is rebuilt from public data. Five
+//! scalar parameters that the public data does not fix ([`PARAMETERS`]: body mass, the
+//! upper-body centre of mass along and across the trunk, the midline ligament's sacral point and
+//! the spinous tips' offset) are fitted to the **0, 100 and 400 lb rows** of Table 8.1 only (the
+//! calibration rows); the 25, 50, 200 and 300 lb rows are then predictions. Every parameter has
+//! a plausible range with its source (`../shared/data/anatomy/plausible_ranges.csv`,
+//! `SOURCES.md`) and the fit stays inside it. [`CANDIDATES`] lists every candidate examined,
+//! with the hip joint centre and the hip-shoulder length, which the table hardly depends on.
 //!
 //! The objective is the sum of squares of the twelve relative errors `ours / thesis - 1`
 //! (C5, L5, M5 and the maximum activity of each calibration row), that is the square of their
 //! RMS; a row with a point the equalisation cannot equalise adds a fixed penalty, and a row's
 //! maxima are taken over its equalised points ([`equalised_results`]). The equalisation is
-//! [`Equalisation::within_disc`]: the thesis's centers of reaction lie in the disc. The optimiser is a
-//! deterministic Nelder-Mead on the box mapped to the unit cube and then through
-//! `x = (1 - cos(pi u)) / 2` (any `u` maps into the box, so the simplex is never clamped),
-//! restarted from its best point until it stops improving.
+//! [`Equalisation::within_disc`]: the thesis's centers of reaction lie in the disc. The
+//! optimiser is a deterministic Nelder-Mead on the box mapped to the unit cube and then
+//! through `x = (1 - cos(pi u)) / 2` (any `u` maps into the box, so the simplex is never
+//! clamped), restarted from its best point until it stops improving; about 300 evaluations of
+//! three rows (24 equalised points each), under a second in release.
 //!
-//! Parameters are absolute (a hip position, a centre of mass, a length), never increments, so
-//! [`apply`] gives the same subject whether it starts from the uncalibrated or the calibrated
+//! For the CLI (`lumbar calibrate`): [`calibrate`] with [`CalibrationOptions::default`] on the
+//! reference subject gives a [`CalibrationReport`] (parameters with ranges, sources and
+//! `at_bound`, residuals of the calibration and prediction rows, RMS errors), which prints as a
+//! table (`Display`) and serialises (`serde::Serialize`); [`apply`] makes the subject for given
+//! values, [`CALIBRATED_VALUES`] are the ones recorded in the fixture.
+//!
+//! Parameters are absolute (a centre of mass, a point's position, an offset), never increments,
+//! so [`apply`] gives the same subject whether it starts from the uncalibrated or the calibrated
 //! fixture.
 
 use std::fmt;
@@ -899,7 +909,7 @@ impl fmt::Display for CalibrationReport {
         writeln!(f)?;
         writeln!(
             f,
-            "  {:>6} {:<11} {:>16} {:>16} {:>16} {:>14}  eq  max|f1|",
+            "  {:>6} {:<11} {:>16} {:>16} {:>16} {:>14}  eq. max|f1|",
             "lb", "row", "C5 (thesis)", "L5 (thesis)", "M5 (thesis)", "act (thesis)"
         )?;
         let mut rows: Vec<&RowResidual> = self
@@ -914,7 +924,7 @@ impl fmt::Display for CalibrationReport {
             };
             writeln!(
                 f,
-                "  {:>6} {:<11} {:>16} {:>16} {:>16} {:>14}  {:<3} {:.2}",
+                "  {:>6} {:<11} {:>16} {:>16} {:>16} {:>14}  {}/8 {:.2}",
                 r.weight_lb,
                 if r.calibration {
                     "calibration"
@@ -930,7 +940,7 @@ impl fmt::Display for CalibrationReport {
                     r.thesis.max_activity_psi,
                     100.0 * r.relative_error[3]
                 ),
-                if r.all_equalised { "yes" } else { "NO" },
+                r.equalised_points,
                 r.max_abs_l1_fraction
             )?;
         }
@@ -943,6 +953,10 @@ impl fmt::Display for CalibrationReport {
             100.0 * self.uncalibrated_calibration_rms,
             100.0 * self.prediction_rms,
             self.evaluations
+        )?;
+        writeln!(
+            f,
+            "(eq.: points equalised within the protocol's bracket; maxima over those)"
         )?;
         write!(f, "norm: {}", self.norm)
     }

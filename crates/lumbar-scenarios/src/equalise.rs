@@ -7,7 +7,15 @@
 //! bracket nearest the disc centre, every QP warm-started from the previous one. g is
 //! continuous where the optimal active set does not change and may jump where it does; a
 //! bracket whose root does not reach the tolerance is rejected and the next one tried. If no
-//! center gives the spread, the point is reported as not equalised.
+//! center gives the spread, the point is reported as not equalised. Scan points where the
+//! statics has no answer (a center on a ligament line) or the QP is infeasible (no activities
+//! keep every ligament tension >= 0) are stepped over.
+//!
+//! On the reference subject the spread changes sign exactly once over +/-1.5 at each of Table
+//! 8.1's 56 points, so the root choice is unambiguous; the erect points' roots lie outside the
+//! disc (+0.88 to +1.28). [`Equalisation::within_disc`] searches only the disc, as the thesis's
+//! protocol does (ch. 6.2, figure 8.6); the default keeps +/-1.5 (docs/thesis-gaps.md, "Table
+//! 8.1").
 
 use lumbar_anatomy::{Level, PerLevel};
 use lumbar_geom::Pounds;

@@ -384,6 +384,25 @@ fn the_fixture_is_the_recorded_calibration_applied_to_itself() {
     );
 }
 
+/// Every field the calibration set says so in its source, with the command.
+#[test]
+fn the_calibrated_fields_of_the_fixture_name_the_calibration() {
+    let s = subject();
+    let tag = "CALIBRATED (lumbar calibrate, ";
+    for m in s.masses() {
+        assert!(m.source.contains(tag), "mass {}: {}", m.name, m.source);
+    }
+    let calibrated_points = s
+        .points()
+        .iter()
+        .filter(|p| {
+            p.name == "thorax_com" || p.name == "midline_sacrum" || p.name.ends_with("_SP_tip_est")
+        })
+        .inspect(|p| assert!(p.source.contains(tag), "point {}: {}", p.name, p.source))
+        .count();
+    assert_eq!(calibrated_points, 9);
+}
+
 /// Moving the spinous tips 5 mm anterior moves exactly the seven tips, by exactly 5 mm, and
 /// no other point.
 #[test]
