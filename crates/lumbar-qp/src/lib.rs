@@ -19,7 +19,7 @@
 //!
 //! The solver works on the Cholesky-transformed problem (`J = L^-T Q`, so `Z'GZ = I`); it adds
 //! a phase 1, anti-cycling, dependency checks, infeasibility certificates and an iteration
-//! limit that appendix D leaves out. See [`ActiveSetSolver`] for the details.
+//! limit that appendix D leaves out (see "Method" below).
 //!
 //! * Dense and small (7 to ~100 variables); after the workspace is sized a solve does not
 //!   allocate. Inner loops are hand-written over contiguous slices of faer storage; faer's
@@ -47,6 +47,70 @@
 //! assert!(solver.kkt().stationarity < 1e-12);
 //! # Ok::<(), lumbar_qp::QpError>(())
 //! ```
+//!
+//! # Method
+//!
+//! ## Why this variant
+//!
+//! Appendix D's null-space method needs the projected Hessian `Z'GZ` (D.14) factorised for
+//! every working set. Working with `J = L^-T Q` instead of `Q` (the representation of
+//! Goldfarb and Idnani, here driving a primal method) makes `Z'GZ = I`: the step costs two
+//! products with `J`, the multipliers one back substitution, and adding or releasing a
+//! constraint updates `J` and `R` only. The iterates of phase 2 are those of appendix D;
+//! only the linear algebra differs. Measured in `docs/performance.md`.
+//!
+//! ## Representation
+//!
+//! With `G = L L'` the solver keeps `J = L^-T Q` (`Q` orthogonal) and an upper triangular `R`
+//! such that `J' N = [R; 0]`, where the columns of `N` are the normals of the working set
+//! (thesis D.24: this is the QR factorisation of `L^-1 N`). Then `J'GJ = I`, so
+//!
+//! * the null-space basis of D.28 is `Z = J2` (the last `n - t` columns of `J`), and the
+//!   projected Hessian `Z'GZ` of D.14 is the identity: the step of D.16-D.17 is
+//!   `p = -J2 J2' (Gx + c)` with no reduced Cholesky factor to keep up to date;
+//! * the Kuhn-Tucker multipliers of D.29-D.33 solve `R lambda = J1' (Gx + c)`, by back
+//!   substitution, exactly as in D.33.
+//!
+//! Adding a constraint maps the tail of `J'a` onto `R`'s new column with one Householder
+//! reflection of the last `n - t` columns of `J`; releasing one removes a column of `R` and
+//! restores its triangle with Givens rotations. No QR is recomputed during a solve.
+//!
+//! ## The order of a solve
+//!
+//! 1. Cholesky of `G` (fails: not positive definite) and `J = L^-T`, both kept for the next
+//!    solve if `G` does not change.
+//! 2. Working set: the equalities and fixed variables, then the warm start (dependent ids
+//!    skipped); if the rows and the warm start are those of the last solve, the whole
+//!    factorisation is kept instead. `x` = the minimiser on the working set.
+//! 3. Crash: while `x` violates a row (beyond rounding), add the most violated one and move to
+//!    the minimiser on the new working set, `x + tau J2 J2'a` (rows already in the working set
+//!    stay active). With no room left it releases the member with the most negative
+//!    multiplier. This is a guess of the optimal active set, not a primal step (`x` is not
+//!    feasible along the way); it usually ends at a feasible point that is already optimal
+//!    or one release away.
+//! 4. Phase 1 (below) if the crash did not reach a feasible point.
+//! 5. Phase 2, appendix D proper: from the feasible `x`, steps `p = -J2 J2'g`, the ratio
+//!    test, multipliers, release of the most negative one, until every multiplier of an
+//!    inequality is non-negative.
+//! 6. The Kuhn-Tucker residuals of the result, from scratch.
+
+//! ## What appendix D leaves out
+//!
+//! * **Phase 1.** If the start is infeasible, the solver minimises one elastic variable
+//!   `s >= 0` over `a_i'x + s >= b_i` (all inequalities and bounds), with the equalities held,
+//!   by the same active-set machinery in `n + 1` dimensions with `J = I` (an LP: steepest
+//!   descent in the null space, the ratio test without the unit step cap). It stops as soon
+//!   as `s` reaches 0. If the LP optimum has `s > 0` the problem is infeasible, and the
+//!   constraints with positive multipliers at that optimum are a certificate (Farkas): they
+//!   cannot all hold at once.
+//! * **Degeneracy and cycling.** Blocking constraints are always independent of the working
+//!   set in exact arithmetic; numerically each addition is checked and a dependent candidate
+//!   is skipped for that step. After a run of zero-length steps the selection of the
+//!   constraint to add and to release switches to Bland's smallest-index rule, which cannot
+//!   cycle, until a step of positive length is taken.
+//! * **Equalities** (and fixed variables) enter the working set first and are never released.
+//! * **Non-positive-definite `G`**: the Cholesky factorisation reports the failed pivot.
+//! * **Iteration limit** on phase 1 and phase 2 together.
 
 #![warn(clippy::disallowed_methods)]
 

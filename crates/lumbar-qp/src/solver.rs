@@ -1,38 +1,5 @@
 //! The primal active-set method of thesis appendix D, on the Cholesky-transformed problem.
-//!
-//! # Representation
-//!
-//! With `G = L L'` the solver keeps `J = L^-T Q` (`Q` orthogonal) and an upper triangular `R`
-//! such that `J' N = [R; 0]`, where the columns of `N` are the normals of the working set
-//! (thesis D.24: this is the QR factorisation of `L^-1 N`). Then `J'GJ = I`, so
-//!
-//! * the null-space basis of D.28 is `Z = J2` (the last `n - t` columns of `J`), and the
-//!   projected Hessian `Z'GZ` of D.14 is the identity: the step of D.16-D.17 is
-//!   `p = -J2 J2' (Gx + c)` with no reduced Cholesky factor to keep up to date;
-//! * the Kuhn-Tucker multipliers of D.29-D.33 solve `R lambda = J1' (Gx + c)`, by back
-//!   substitution, exactly as in D.33.
-//!
-//! Adding a constraint rotates `J' a` into `R` with `n - t - 1` Givens rotations; releasing
-//! one removes a column of `R` and restores its triangle with Givens rotations. No QR is
-//! recomputed during a solve.
-//!
-//! # What appendix D leaves out
-//!
-//! * **Phase 1.** If the start is infeasible, the solver minimises one elastic variable
-//!   `s >= 0` over `a_i'x + s >= b_i` (all inequalities and bounds), with the equalities held,
-//!   by the same active-set machinery in `n + 1` dimensions with `J = I` (an LP: steepest
-//!   descent in the null space, the ratio test without the unit step cap). It stops as soon
-//!   as `s` reaches 0. If the LP optimum has `s > 0` the problem is infeasible, and the
-//!   constraints with positive multipliers at that optimum are a certificate (Farkas): they
-//!   cannot all hold at once.
-//! * **Degeneracy and cycling.** Blocking constraints are always independent of the working
-//!   set in exact arithmetic; numerically each addition is checked and a dependent candidate
-//!   is skipped for that step. After a run of zero-length steps the selection of the
-//!   constraint to add and to release switches to Bland's smallest-index rule, which cannot
-//!   cycle, until a step of positive length is taken.
-//! * **Equalities** (and fixed variables) enter the working set first and are never released.
-//! * **Non-positive-definite `G`**: the Cholesky factorisation reports the failed pivot.
-//! * **Iteration limit** on phase 1 and phase 2 together.
+//! The method in full is described in the crate docs (`lib.rs`, "Method").
 
 use faer::ColRef;
 use faer::dyn_stack::MemBuffer;
