@@ -479,4 +479,11 @@ fn a_short_fit_from_the_recorded_values_does_not_improve_on_them() {
         assert!(text.contains(p.name), "{text}");
     }
     assert!(text.contains("prediction") && text.contains("calibration"));
+    // And serialises for `lumbar calibrate --json`-style output.
+    let json: serde_json::Value = serde_json::to_value(&report).unwrap();
+    assert_eq!(
+        json["parameters"].as_array().unwrap().len(),
+        PARAMETERS.len()
+    );
+    assert_eq!(json["prediction_rows"].as_array().unwrap().len(), 4);
 }
