@@ -165,16 +165,8 @@ pub(crate) fn cholesky_inverse(
         );
         return Ok(());
     }
-    match n {
-        1 => return cholesky_inverse_fixed::<1>(l, j, threshold),
-        2 => return cholesky_inverse_fixed::<2>(l, j, threshold),
-        3 => return cholesky_inverse_fixed::<3>(l, j, threshold),
-        4 => return cholesky_inverse_fixed::<4>(l, j, threshold),
-        5 => return cholesky_inverse_fixed::<5>(l, j, threshold),
-        6 => return cholesky_inverse_fixed::<6>(l, j, threshold),
-        7 => return cholesky_inverse_fixed::<7>(l, j, threshold),
-        8 => return cholesky_inverse_fixed::<8>(l, j, threshold),
-        _ => {}
+    if n <= 8 {
+        return cholesky_inverse_small(l, j, n, tiny);
     }
     // Left-looking Cholesky by columns: column k of L is contiguous.
     for k in 0..n {
@@ -213,10 +205,32 @@ pub(crate) fn cholesky_inverse(
     Ok(())
 }
 
+/// As [`cholesky_inverse`] for `n <= 8`, reading `G` (column-major `n x n`) without
+/// changing it: no scratch copy of `G` is needed.
+pub(crate) fn cholesky_inverse_small(
+    g: &[f64],
+    j: &mut [f64],
+    n: usize,
+    tiny: f64,
+) -> Result<(), NotPositiveDefinite> {
+    let max_diag = (0..n).fold(0.0_f64, |m, i| m.max(g[i * n + i]));
+    let threshold = tiny * max_diag;
+    match n {
+        1 => cholesky_inverse_fixed::<1>(g, j, threshold),
+        2 => cholesky_inverse_fixed::<2>(g, j, threshold),
+        3 => cholesky_inverse_fixed::<3>(g, j, threshold),
+        4 => cholesky_inverse_fixed::<4>(g, j, threshold),
+        5 => cholesky_inverse_fixed::<5>(g, j, threshold),
+        6 => cholesky_inverse_fixed::<6>(g, j, threshold),
+        7 => cholesky_inverse_fixed::<7>(g, j, threshold),
+        _ => cholesky_inverse_fixed::<8>(g, j, threshold),
+    }
+}
+
 /// The same two steps on fixed-size arrays for `n = N <= 8`: no bounds checks, loops the
 /// compiler unrolls. The thesis's 7x7 set-up is the one cubic step of a cold solve.
 fn cholesky_inverse_fixed<const N: usize>(
-    l: &mut [f64],
+    l: &[f64],
     j: &mut [f64],
     threshold: f64,
 ) -> Result<(), NotPositiveDefinite> {

@@ -714,18 +714,14 @@ impl Workspace {
         for (r, b) in rows.iter_mut().zip(&pb.ineq_lower) {
             *r -= b;
         }
-        let (lo, up) = self.res[me + mi..me + mi + 2 * n].split_at_mut(n);
-        for j in 0..n {
-            lo[j] = if pb.lower[j].is_finite() {
-                x[j] - pb.lower[j]
-            } else {
-                0.0
-            };
-            up[j] = if pb.upper[j].is_finite() {
-                pb.upper[j] - x[j]
-            } else {
-                0.0
-            };
+        for &j in &self.lo_idx {
+            self.res[me + mi + j] = x[j] - pb.lower[j];
+        }
+        for &j in &self.up_idx {
+            self.res[me + mi + n + j] = pb.upper[j] - x[j];
+        }
+        for &j in &self.fix_idx {
+            self.res[me + mi + j] = x[j] - pb.lower[j];
         }
     }
 
@@ -799,17 +795,22 @@ impl Workspace {
         // Thesis figure D.1, step 1: is G positive definite?
         if !same_g {
             self.chol_ok = false;
-            self.chol[..n * n].copy_from_slice(&pb.hessian);
-            let Some(mem) = self.mem.as_mut() else {
-                return Status::NumericalBreakdown;
+            let res = if n <= 8 {
+                kernels::cholesky_inverse_small(&pb.hessian, &mut self.linv_t, n, PIVOT_TINY)
+            } else {
+                self.chol[..n * n].copy_from_slice(&pb.hessian);
+                let Some(mem) = self.mem.as_mut() else {
+                    return Status::NumericalBreakdown;
+                };
+                kernels::cholesky_inverse(
+                    &mut self.chol,
+                    &mut self.linv_t,
+                    n,
+                    PIVOT_TINY,
+                    &mut mem.0,
+                )
             };
-            if let Err(e) = kernels::cholesky_inverse(
-                &mut self.chol,
-                &mut self.linv_t,
-                n,
-                PIVOT_TINY,
-                &mut mem.0,
-            ) {
+            if let Err(e) = res {
                 return Status::NotPositiveDefinite {
                     pivot: e.pivot,
                     value: e.value,
@@ -1504,22 +1505,26 @@ impl Workspace {
             ineq(r, self.mult_lo[j]);
             ineq(-r, self.mult_up[j]);
         }
-        // stationarity: g - A_E'l_E - A_I'l_I - l_lo + l_up
+        // stationarity: g - A_E'l_E - A_I'l_I - l_lo + l_up (multipliers are zero off the
+        // working set, so only its members contribute)
         self.p[..n].copy_from_slice(&self.g[..n]);
-        for i in 0..self.me {
-            let l = self.mult_eq[i];
-            if l != 0.0 {
-                axpy(-l, &pb.eq_normals[i * n..i * n + n], &mut self.p[..n]);
+        if with_multipliers {
+            for i in 0..self.t {
+                match self.kind(self.w[i]) {
+                    Kind::Eq(e) => axpy(
+                        -self.mult_eq[e],
+                        &pb.eq_normals[e * n..e * n + n],
+                        &mut self.p[..n],
+                    ),
+                    Kind::Ineq(e) => axpy(
+                        -self.mult_ineq[e],
+                        &pb.ineq_normals[e * n..e * n + n],
+                        &mut self.p[..n],
+                    ),
+                    Kind::Lo(j) | Kind::Up(j) => self.p[j] += self.mult_up[j] - self.mult_lo[j],
+                    Kind::Elastic => {}
+                }
             }
-        }
-        for i in 0..self.mi {
-            let l = self.mult_ineq[i];
-            if l != 0.0 {
-                axpy(-l, &pb.ineq_normals[i * n..i * n + n], &mut self.p[..n]);
-            }
-        }
-        for j in 0..n {
-            self.p[j] += self.mult_up[j] - self.mult_lo[j];
         }
         let stat = norm_inf(&self.p[..n]);
         self.kkt = Kkt {
