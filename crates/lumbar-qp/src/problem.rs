@@ -420,3 +420,44 @@ impl Problem {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use faer::{col, mat};
+
+    #[test]
+    fn a_nearly_symmetric_hessian_is_symmetrised_exactly() {
+        let g = mat![[2.0, 1.0 + 1e-14], [1.0, 2.0]];
+        let p = Problem::new(g.as_ref(), col![0.0, 0.0].as_ref()).unwrap();
+        assert_eq!(p.hessian()[(0, 1)], p.hessian()[(1, 0)]);
+    }
+
+    #[test]
+    fn objective_and_views() {
+        let p = Problem::new(
+            mat![[2.0, 0.0], [0.0, 4.0]].as_ref(),
+            col![1.0, -1.0].as_ref(),
+        )
+        .unwrap()
+        .with_constant(3.0)
+        .unwrap()
+        .with_inequalities(
+            mat![[1.0, 2.0], [0.0, -1.0]].as_ref(),
+            col![0.5, -3.0].as_ref(),
+        )
+        .unwrap();
+        // 1/2 (2 + 4 * 4) + 1 - 2 + 3 = 11
+        assert_eq!(p.objective(&[1.0, 2.0]).unwrap(), 11.0);
+        assert_eq!(p.inequality_matrix()[(0, 1)], 2.0);
+        assert_eq!(p.inequality_matrix()[(1, 1)], -1.0);
+        assert_eq!(p.inequality_lower()[1], -3.0);
+        assert!(p.has_constraint(ConstraintId::Inequality(1)));
+        assert!(
+            !p.has_constraint(ConstraintId::Lower(0)),
+            "an infinite bound is no constraint"
+        );
+        assert!(p.objective(&[1.0]).is_err());
+    }
+}
