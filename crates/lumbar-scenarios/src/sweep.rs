@@ -980,6 +980,7 @@ pub fn run(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, reason = "a test fails loudly")]
 mod tests {
     use super::*;
 
@@ -1024,6 +1025,105 @@ mod tests {
             Axis::parse("0:1e9:1"),
             Err(AxisError::TooMany { .. })
         ));
+    }
+
+    fn subject() -> Subject {
+        Subject::from_toml_str(crate::REFERENCE_SUBJECT).unwrap()
+    }
+
+    fn spec(reaction: Reaction) -> SweepSpec {
+        SweepSpec {
+            loads_lb: Axis::parse("0:200:100").unwrap(),
+            angles_deg: Axis::parse("0:70:10").unwrap(),
+            alpha0: Alpha0::from_table_8_1(),
+            weights: Weights::new([0.0555, 0.0555, 0.0625, 1.0, 1.0]).unwrap(),
+            t_lim: None,
+            reaction,
+            start: Start::Neighbour,
+        }
+    }
+
+    #[track_caller]
+    fn rejects(spec: SweepSpec, want: Input) {
+        match spec.validate(&subject()) {
+            Err(SweepError::Input { input, problem }) => {
+                assert_eq!(input, want, "{problem}")
+            }
+            other => panic!("expected an error about {want:?}, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_named_before_any_point_runs() {
+        let base = spec(Reaction::Fractions([0.0; 5]));
+        base.validate(&subject()).unwrap();
+        let mut s = base.clone();
+        s.loads_lb = Axis::parse("-10:10:10").unwrap();
+        rejects(s, Input::Loads);
+        let mut s = base.clone();
+        s.angles_deg = Axis::parse("0:100:10").unwrap();
+        rejects(s, Input::Angles);
+        let mut s = base.clone();
+        s.alpha0 = Alpha0::FixedDeg(95.0);
+        rejects(s, Input::Alpha0);
+        let mut s = base.clone();
+        s.t_lim = Some(Pounds(0.0));
+        rejects(s, Input::TLim);
+        let mut s = base.clone();
+        s.reaction = Reaction::Fractions([5.0, 0.0, 0.0, 0.0, 0.0]);
+        rejects(s, Input::Reaction);
+        let mut s = base;
+        s.reaction = Reaction::Equalise(Equalisation {
+            tolerance: 0.0,
+            ..Equalisation::default()
+        });
+        rejects(s, Input::Reaction);
+    }
+
+    #[test]
+    fn the_result_does_not_depend_on_the_pool_size() {
+        let subject = subject();
+        let spec = spec(Reaction::Equalise(Equalisation::default()));
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| run(&subject, &spec, &|_| {}).unwrap())
+        };
+        let one = on(1);
+        assert_eq!(one.points.len(), 3 * 8);
+        assert_eq!(one, on(2));
+        assert_eq!(one, on(3));
+        // Load-major order.
+        assert_eq!(
+            (one.at(1, 0).load_lb, one.at(1, 0).flexion_deg),
+            (100.0, 0.0)
+        );
+        assert_eq!(one.at(2, 7).flexion_deg, 70.0);
+    }
+
+    #[test]
+    fn an_infeasible_limit_is_an_outcome_of_the_point() {
+        let mut s = spec(Reaction::Fractions([0.0; 5]));
+        s.t_lim = Some(Pounds(1.0));
+        let r = run(&subject(), &s, &|_| {}).unwrap();
+        let counts = r.counts();
+        let infeasible = counts
+            .iter()
+            .find(|(st, _)| *st == Status::Infeasible)
+            .unwrap()
+            .1;
+        assert!(infeasible > 0, "{counts:?}");
+        for p in &r.points {
+            match &p.outcome {
+                Outcome::Infeasible { error } => assert!(error.contains("T_LIM"), "{error}"),
+                Outcome::Optimal(v) => {
+                    assert!(v.fields.compression_lb.iter().all(|c| c.is_finite()))
+                }
+                other => panic!("{other:?}"),
+            }
+        }
     }
 
     #[test]
