@@ -185,6 +185,11 @@ enum ReproduceCommand {
         /// The subject (default: the reference subject built into lumbar).
         #[arg(long)]
         subject: Option<PathBuf>,
+        /// Search the L1/L2 center of reaction within +/-BRACKET of the disc depth (default
+        /// 0.5: within the disc, as the thesis's figure 8.6; 1.5 is the wide search that
+        /// equalises the erect stance outside the disc).
+        #[arg(long, default_value_t = 0.5)]
+        bracket: f64,
     },
     /// Figure 8.4a: erector spinae and multifidus activity, 25 lb lift.
     #[command(name = "fig-8-4a")]
@@ -211,6 +216,23 @@ struct FigArgs {
     /// The subject (default: the reference subject built into lumbar).
     #[arg(long)]
     subject: Option<PathBuf>,
+    /// For fig-8-6: the search bracket of the L1/L2 center, as for table-8-1.
+    #[arg(long, default_value_t = 0.5)]
+    bracket: f64,
+}
+
+/// The Table 8.1 protocol with the given search bracket; a bad bracket is bad input.
+fn protocol(bracket: f64) -> Result<Equalisation, CliError> {
+    if !(bracket.is_finite() && bracket > 0.0) {
+        return Err(CliError::Argument {
+            arg: "--bracket",
+            problem: format!("{bracket} is not a positive number of disc depths"),
+        });
+    }
+    Ok(Equalisation {
+        bracket,
+        ..Equalisation::within_disc()
+    })
 }
 
 fn subject_or_reference(path: Option<&Path>) -> Result<Subject, CliError> {
@@ -352,10 +374,11 @@ fn run(cli: Cli) -> Result<(), CliError> {
                     format,
                     out,
                     subject,
+                    bracket,
                 },
         } => {
             let s = subject_or_reference(subject.as_deref())?;
-            let table = lumbar_scenarios::table_8_1::run(&s, &Equalisation::default())?;
+            let table = lumbar_scenarios::table_8_1::run(&s, &protocol(bracket)?)?;
             match format {
                 TableFormat::Text => print!("{}", reproduce::table_text(&table)),
                 TableFormat::Csv => print!("{}", reproduce::table_csv(&table)),
@@ -379,7 +402,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             what: ReproduceCommand::Fig86(args),
         } => {
             let s = subject_or_reference(args.subject.as_deref())?;
-            let fig = lumbar_scenarios::figures::fig_8_6(&s, &Equalisation::default())?;
+            let fig = lumbar_scenarios::figures::fig_8_6(&s, &protocol(args.bracket)?)?;
             match args.format {
                 TableFormat::Text => print!("{}", reproduce::fig86_text(&fig)),
                 TableFormat::Csv => print!("{}", reproduce::fig86_csv(&fig)),

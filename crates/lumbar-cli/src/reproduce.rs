@@ -52,6 +52,34 @@ pub(crate) fn table_text(t: &Table) -> String {
             }
         );
     }
+    let missing: Vec<String> = t
+        .rows
+        .iter()
+        .filter_map(|r| {
+            let angles: Vec<String> = r
+                .points
+                .iter()
+                .filter(|p| !p.equalised)
+                .map(|p| format!("{} deg", p.flexion_deg))
+                .collect();
+            (!angles.is_empty()).then(|| format!("{} lb at {}", r.weight_lb, angles.join(", ")))
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "Maxima over the equalised points (C5/C1 - 1 = 20% +/- 0.05%)."
+    );
+    if !missing.is_empty() {
+        let _ = writeln!(
+            s,
+            "Not equalised within the search bracket: {}.",
+            missing.join("; ")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "Gaps and their causes: docs/validation.md, docs/thesis-gaps.md."
+    );
     s
 }
 

@@ -132,7 +132,7 @@ pub struct TableRow {
     pub p3: f64,
     /// ALPHA_0, degrees.
     pub alpha0_deg: f64,
-    /// Our maxima over the angles.
+    /// Our maxima over the angles whose point was equalised ([`equalised_maxima`]).
     #[serde(flatten)]
     pub results: RowResults,
     /// The thesis's.
@@ -169,6 +169,17 @@ pub fn row_results(points: &[TablePoint]) -> RowResults {
     }
 }
 
+/// The row's maxima over its equalised points (the thesis's maxima are over equalised
+/// lifts); over all points if none was equalised, which `all_equalised = false` flags.
+pub fn equalised_maxima(points: &[TablePoint]) -> RowResults {
+    let equalised: Vec<TablePoint> = points.iter().filter(|p| p.equalised).cloned().collect();
+    if equalised.is_empty() {
+        row_results(points)
+    } else {
+        row_results(&equalised)
+    }
+}
+
 /// Runs one row of the table on a subject.
 pub fn run_row(
     subject: &Subject,
@@ -196,7 +207,7 @@ pub fn run_row(
         p2: row.p2,
         p3: row.p3,
         alpha0_deg: row.alpha0_deg,
-        results: row_results(&points),
+        results: equalised_maxima(&points),
         thesis: row.results(),
         all_equalised: points.iter().all(|p| p.equalised),
         points,
