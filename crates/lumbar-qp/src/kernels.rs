@@ -335,6 +335,14 @@ mod tests {
     }
 
     #[test]
+    fn a_large_scale_hessian_is_not_mistaken_for_indefinite() {
+        let g = [1e16, 0.0, 0.0, 4e16];
+        let mut j = vec![0.0; 4];
+        cholesky_inverse_small(&g, &mut j, 2, 1e-14).unwrap();
+        assert!((j[0] - 1e-8).abs() < 1e-22 && (j[3] - 0.5e-8).abs() < 1e-22);
+    }
+
+    #[test]
     fn indefinite_matrix_is_reported_with_its_pivot() {
         // [[1, 2], [2, 1]] has eigenvalues 3 and -1: the second pivot is 1 - 4 = -3.
         let mut l = vec![1.0, 2.0, 2.0, 1.0];
