@@ -9,6 +9,8 @@ use plotters::prelude::*;
 pub(crate) const MAX_CELLS_PER_AXIS: usize = 150;
 
 const NO_VALUE: RGBColor = RGBColor(205, 205, 205);
+/// A white veil over marked cells: their colour stays readable, lightened.
+const MARK: RGBAColor = RGBAColor(255, 255, 255, 0.55);
 const CONTOUR_COLOURS: [RGBColor; 2] = [RGBColor(255, 255, 255), RGBColor(220, 20, 60)];
 
 /// matplotlib's viridis at eight evenly spaced stops (the same as plotters' `ViridisRGB`,
@@ -50,6 +52,9 @@ pub(crate) struct Heatmap {
     pub(crate) xs: Vec<f64>,
     pub(crate) ys: Vec<f64>,
     pub(crate) values: Vec<Option<f64>>,
+    /// Cells drawn lightened (same shape as `values`), with their legend label.
+    pub(crate) marked: Vec<bool>,
+    pub(crate) marked_label: String,
     /// The grid the contours are drawn on (same shape as `values`).
     pub(crate) contour_values: Vec<Option<f64>>,
     pub(crate) contours: Vec<Contour>,
@@ -183,7 +188,9 @@ impl Heatmap {
                 .draw()
                 .map_err(|x| e(&x))?;
             let mut any_missing = false;
+            let mut any_marked = false;
             let mut cells = Vec::with_capacity(xb.len() * yb.len());
+            let mut veil = Vec::new();
             for &(i0, i1, xl, xh) in &xb {
                 for &(j0, j1, yl, yh) in &yb {
                     let (i, j) = ((i0 + i1 - 1) / 2, (j0 + j1 - 1) / 2);
@@ -195,9 +202,20 @@ impl Heatmap {
                         }
                     };
                     cells.push(Rectangle::new([(xl, yl), (xh, yh)], colour.filled()));
+                    if self.marked[i * ny + j] {
+                        any_marked = true;
+                        veil.push(Rectangle::new([(xl, yl), (xh, yh)], MARK.filled()));
+                    }
                 }
             }
             chart.draw_series(cells).map_err(|x| e(&x))?;
+            if any_marked {
+                chart
+                    .draw_series(veil)
+                    .map_err(|x| e(&x))?
+                    .label(&self.marked_label)
+                    .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], MARK.filled()));
+            }
             if any_missing {
                 chart
                     .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())

@@ -81,6 +81,11 @@ pub(crate) struct SweepArgs {
     /// that C5/C1 - 1 = 20% +/- 0.05%).
     #[arg(long, conflicts_with = "reaction")]
     equalise: bool,
+    /// With --equalise: search the L1/L2 center of reaction within +/-BRACKET of the disc
+    /// depth (default 0.5, within the disc, as `lumbar reproduce table-8-1`; 1.5 is the wide
+    /// search that also equalises the erect stance outside the disc).
+    #[arg(long, requires = "equalise", allow_negative_numbers = true)]
+    bracket: Option<f64>,
     /// Fixed centers of reaction f1,...,f5 (fractions of the disc depth, positive anterior,
     /// L1/L2 first; default 0, the disc centres).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
@@ -89,7 +94,7 @@ pub(crate) struct SweepArgs {
     /// section (docs/cli.md).
     #[arg(
         long,
-        conflicts_with_all = ["subject", "loads_lb", "angles_deg", "alpha0_deg", "alpha0_from_table_8_1", "weights", "t_lim_lb", "equalise", "reaction"]
+        conflicts_with_all = ["subject", "loads_lb", "angles_deg", "alpha0_deg", "alpha0_from_table_8_1", "weights", "t_lim_lb", "equalise", "bracket", "reaction"]
     )]
     scenario: Option<PathBuf>,
     /// How an equalised point's root search starts.
@@ -231,7 +236,17 @@ fn spec(args: &SweepArgs) -> Result<(SweepSpec, Subject, String), CliError> {
         _ => return Err(missing("--alpha0-deg")),
     };
     let reaction = if args.equalise {
-        Reaction::Equalise(Equalisation::default())
+        let bracket = args.bracket.unwrap_or(Equalisation::within_disc().bracket);
+        if !(bracket.is_finite() && bracket > 0.0) {
+            return Err(argument(
+                "--bracket",
+                format!("{bracket} is not a positive number of disc depths"),
+            ));
+        }
+        Reaction::Equalise(Equalisation {
+            bracket,
+            ..Equalisation::within_disc()
+        })
     } else {
         match &args.reaction {
             Some(v) => Reaction::Fractions(v.as_slice().try_into().map_err(|_| {
@@ -657,6 +672,12 @@ fn plots(run: &SweepRun) -> Result<Vec<(&'static str, String)>, String> {
         xs: run.loads_lb.values(),
         ys: run.angles_deg.values(),
         values,
+        marked: run
+            .points
+            .iter()
+            .map(|p| p.outcome.status() == Status::NotEqualised)
+            .collect(),
+        marked_label: "not equalised (the scan point closest to the spread)".into(),
         contour_values: compression.clone(),
         contours: niosh_contours(),
     };
