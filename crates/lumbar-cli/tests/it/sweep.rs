@@ -515,6 +515,8 @@ fn bad_arguments_exit_2_naming_the_argument() {
         ),
         (plus(&["--alpha0-from-table-8-1"]), "--alpha0"),
         (plus(&["--start", "sideways"]), "--start"),
+        (plus(&["--equalise", "--bracket", "0"]), "--bracket"),
+        (plus(&["--bracket", "1.5"]), "--equalise"),
         (
             with("--scenario", "fixtures/scenarios/sweep-t-lim.toml"),
             "--scenario",
