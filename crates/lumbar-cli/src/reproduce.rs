@@ -369,17 +369,27 @@ pub(crate) fn table_plots(t: &Table) -> Result<Vec<(&'static str, String)>, Stri
         .collect()
 }
 
-/// A figure's plot: the activity of the groups the thesis plots against flexion.
+/// A figure's plot: the activity against flexion of the groups the thesis plots (erector spinae
+/// and multifidus) and of any other group the optimum recruits (above 0.5 psi somewhere).
 pub(crate) fn run_plot(run: &ScenarioRun, title: &str) -> Result<String, String> {
-    let groups = [(0usize, "erector spinae"), (1, "multifidus")];
+    const NAMES: [&str; 7] = [
+        "erector spinae",
+        "multifidus",
+        "latissimus dorsi",
+        "quadratus lumborum",
+        "psoas",
+        "rectus abdominis",
+        "obliques",
+    ];
+    let recruited = |g: usize| run.points.iter().any(|p| p.fields.activity_psi[g] > 0.5);
     Chart {
         title: title.to_owned(),
         x_label: "flexion angle (deg)".into(),
         y_label: "muscle activity (psi)".into(),
-        curves: groups
-            .iter()
-            .map(|&(g, name)| Curve {
-                label: name.into(),
+        curves: (0..7)
+            .filter(|&g| g < 2 || recruited(g))
+            .map(|g| Curve {
+                label: NAMES[g].into(),
                 points: run
                     .points
                     .iter()
