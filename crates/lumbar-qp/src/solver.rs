@@ -992,36 +992,34 @@ impl Workspace {
     /// The most violated inequality-like row off the working set, beyond the feasibility
     /// tolerance: `(violation, k)`, `k = NOT_IN` if none.
     fn most_violated(&self, pb: &Problem, rel: f64, xs: f64) -> (f64, usize) {
+        // Used in the crash only, where every residual is current and the members' are 0 to
+        // rounding: no branch on membership (as in `crash_move`).
         let (n, me, mi) = (self.n, self.me, self.mi);
         let mut worst = 0.0_f64;
         let mut worst_k = NOT_IN;
-        let anorm = &self.anorm;
-        let mut check = |k: usize, r: f64, b: f64| {
-            if r < -rel * (1.0 + b.abs() + xs * anorm[k]) && -r > worst {
-                worst = -r;
+        let mut check = |k: usize, r: f64, b: f64, an: f64| {
+            let score = if r < -rel * (1.0 + b.abs() + xs * an) {
+                -r
+            } else {
+                0.0
+            };
+            if score > worst {
+                worst = score;
                 worst_k = k;
             }
         };
         let rows = self.res[me..me + mi]
             .iter()
-            .zip(&self.pos[me..me + mi])
-            .zip(&pb.ineq_lower);
-        for (i, ((&r, &pos), &b)) in rows.enumerate() {
-            if pos == NOT_IN {
-                check(me + i, r, b);
-            }
+            .zip(&pb.ineq_lower)
+            .zip(&self.anorm[me..me + mi]);
+        for (i, ((&r, &b), &an)) in rows.enumerate() {
+            check(me + i, r, b, an);
         }
         for &j in &self.lo_idx {
-            let k = me + mi + j;
-            if self.pos[k] == NOT_IN {
-                check(k, self.res[k], pb.lower[j]);
-            }
+            check(me + mi + j, self.res[me + mi + j], pb.lower[j], 1.0);
         }
         for &j in &self.up_idx {
-            let k = me + mi + n + j;
-            if self.pos[k] == NOT_IN {
-                check(k, self.res[k], pb.upper[j]);
-            }
+            check(me + mi + n + j, self.res[me + mi + n + j], pb.upper[j], 1.0);
         }
         (worst, worst_k)
     }
