@@ -2,7 +2,30 @@
 //! the library crates (see docs/ARCHITECTURE.md). Bad input exits with status 2 and a message
 //! that names the file, field or value; nothing panics; result files are written atomically.
 
-#![allow(clippy::print_stdout, reason = "printing results is this crate's job")]
+/// Writes a result to stdout; a closed pipe (`lumbar ... | head`) ends the output quietly
+/// instead of panicking as `println!` does.
+fn emit(text: &str) -> Result<(), CliError> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(source) => Err(CliError::Write {
+            path: "<standard output>".into(),
+            source,
+        }),
+    }
+}
+
+/// `print!` through [`emit`], returning its error from the enclosing function.
+macro_rules! out {
+    ($($arg:tt)*) => { emit(&format!($($arg)*))? };
+}
+
+/// `println!` through [`emit`].
+macro_rules! outln {
+    ($($arg:tt)*) => { emit(&format!("{}\n", format_args!($($arg)*)))? };
+}
 
 mod draw;
 mod error;
@@ -262,19 +285,19 @@ fn write_all<N: AsRef<str>>(dir: &Path, files: &[(N, String)]) -> Result<(), Cli
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Check { file } if sweep::is_scenario(&io::read_text(&file)?) => {
-            print!("{}", sweep::check_scenario(&file)?);
+            out!("{}", sweep::check_scenario(&file)?);
         }
         Command::Sweep(args) => sweep::run(&args)?,
         Command::Check { file } => {
             let subject = io::read_subject(&file)?;
-            println!("{}: ok", file.display());
-            println!("{}", subject.summary());
+            outln!("{}: ok", file.display());
+            outln!("{}", subject.summary());
         }
         Command::Draw { what } => match what {
             DrawCommand::Subject { subject, out } => {
                 let s = io::read_subject(&subject)?;
                 io::write_atomic(&out, draw::subject_svg(&s).as_bytes())?;
-                println!("wrote {}", out.display());
+                outln!("wrote {}", out.display());
             }
             DrawCommand::Motion {
                 subject,
@@ -284,7 +307,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 let s = io::read_subject(&subject)?;
                 let svg = draw::motion_svg(&s, Angle::from_degrees(alpha0_deg))?;
                 io::write_atomic(&out, svg.as_bytes())?;
-                println!("wrote {}", out.display());
+                outln!("wrote {}", out.display());
             }
         },
         Command::Pose {
@@ -301,8 +324,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
             )?;
             let report = lumbar_kinematics::PoseReport::new(&s, &posture);
             match format {
-                Format::Json => println!("{}", json(&report)),
-                Format::Text => println!("{report}"),
+                Format::Json => outln!("{}", json(&report)),
+                Format::Text => outln!("{report}"),
             }
         }
         Command::Solve {
@@ -313,8 +336,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let s = io::read_subject(&point.subject)?;
             let report = point::solve(&point, &s, activity_psi.as_deref())?;
             match format {
-                Format::Json => println!("{}", json(&report)),
-                Format::Text => println!("{report}"),
+                Format::Json => outln!("{}", json(&report)),
+                Format::Text => outln!("{report}"),
             }
         }
         Command::Calibrate {
@@ -331,13 +354,13 @@ fn run(cli: Cli) -> Result<(), CliError> {
             };
             let report = lumbar_scenarios::calibrate::calibrate(&s, &options)?;
             match format {
-                Format::Json => println!("{}", json(&report)),
-                Format::Text => println!("{report}"),
+                Format::Json => outln!("{}", json(&report)),
+                Format::Text => outln!("{report}"),
             }
         }
         Command::ExportQp { point } => {
             let s = io::read_subject(&point.subject)?;
-            println!("{}", point::export_qp(&point, &s)?);
+            outln!("{}", point::export_qp(&point, &s)?);
         }
         Command::Qp {
             what: QpCommand::Solve { file, format },
@@ -355,16 +378,19 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 }
             })?;
             match format {
-                Format::Json => println!(
+                Format::Json => outln!(
                     "{}",
                     report.to_json_string().map_err(|source| CliError::QpFile {
                         path: file.clone(),
                         source
                     })?
                 ),
-                Format::Text => println!(
+                Format::Text => outln!(
                     "{:?}: objective {:?}, {} iterations, x = {:?}",
-                    report.status, report.objective, report.iterations, report.x
+                    report.status,
+                    report.objective,
+                    report.iterations,
+                    report.x
                 ),
             }
         }
@@ -380,9 +406,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let s = subject_or_reference(subject.as_deref())?;
             let table = lumbar_scenarios::table_8_1::run(&s, &protocol(bracket)?)?;
             match format {
-                TableFormat::Text => print!("{}", reproduce::table_text(&table)),
-                TableFormat::Csv => print!("{}", reproduce::table_csv(&table)),
-                TableFormat::Json => println!("{}", json(&table)),
+                TableFormat::Text => out!("{}", reproduce::table_text(&table)),
+                TableFormat::Csv => out!("{}", reproduce::table_csv(&table)),
+                TableFormat::Json => outln!("{}", json(&table)),
             }
             if let Some(dir) = out {
                 let mut files = vec![
@@ -404,9 +430,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let s = subject_or_reference(args.subject.as_deref())?;
             let fig = lumbar_scenarios::figures::fig_8_6(&s, &protocol(args.bracket)?)?;
             match args.format {
-                TableFormat::Text => print!("{}", reproduce::fig86_text(&fig)),
-                TableFormat::Csv => print!("{}", reproduce::fig86_csv(&fig)),
-                TableFormat::Json => println!("{}", json(&fig)),
+                TableFormat::Text => out!("{}", reproduce::fig86_text(&fig)),
+                TableFormat::Csv => out!("{}", reproduce::fig86_csv(&fig)),
+                TableFormat::Json => outln!("{}", json(&fig)),
             }
             if let Some(dir) = &args.out {
                 let svg = reproduce::fig86_plot(&fig).map_err(|problem| CliError::Argument {
@@ -447,9 +473,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let s = subject_or_reference(args.subject.as_deref())?;
             let run = lumbar_scenarios::figures::figure(&s, fig)?;
             match args.format {
-                TableFormat::Text => print!("{}", reproduce::run_text(&run)),
-                TableFormat::Csv => print!("{}", reproduce::run_csv(&run)),
-                TableFormat::Json => println!("{}", json(&run)),
+                TableFormat::Text => out!("{}", reproduce::run_text(&run)),
+                TableFormat::Csv => out!("{}", reproduce::run_csv(&run)),
+                TableFormat::Json => outln!("{}", json(&run)),
             }
             if let Some(dir) = &args.out {
                 let svg =

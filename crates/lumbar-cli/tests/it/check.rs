@@ -64,3 +64,24 @@ fn unknown_argument_exits_2_naming_it() {
     let out = lumbar(&["check", "--frobnicate", "x"]);
     assert_bad_input(&out, "--frobnicate");
 }
+
+/// `lumbar ... | head -1`: a reader that closes the pipe early ends the output quietly.
+#[test]
+fn a_closed_pipe_is_not_a_panic() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lumbar"))
+        .args(["reproduce", "table-8-1", "--format", "json"])
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 1];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    // The read end is dropped here, before the command has written everything.
+    let out = child.wait_with_output().unwrap();
+    let stderr = text(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+}
