@@ -90,7 +90,7 @@ pub(crate) struct SweepArgs {
     /// L1/L2 first; default 0, the disc centres).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     reaction: Option<Vec<f64>>,
-    /// Read everything but --threads, --start and --out from a scenario file with a [sweep]
+    /// Read everything but --threads, --start and --out from a scenario file with a `[sweep]`
     /// section (docs/cli.md).
     #[arg(
         long,
