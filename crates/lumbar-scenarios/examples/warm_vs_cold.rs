@@ -19,16 +19,60 @@ fn main() {
         for r in &rows {
             let w = Weights::new([r.p1, r.p2, r.p3, p4, p5]).unwrap();
             for &deg in &FLEXION_DEG {
-                let prepared = PreparedPosture::new(&subject, Angle::from_degrees(r.alpha0_deg), Angle::from_degrees(deg)).unwrap();
-                let a = equalise(&mut warm, &prepared, Pounds(r.weight_lb), &w, None, &protocol).unwrap();
-                let b = equalise(&mut Responder::new(), &prepared, Pounds(r.weight_lb), &w, None, &protocol).unwrap();
-                let df = (a.response.reaction_fraction.0[0] - b.response.reaction_fraction.0[0]).abs();
-                let dk = a.response.evaluation.activity_psi.0.iter().zip(b.response.evaluation.activity_psi.0.iter()).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+                let prepared = PreparedPosture::new(
+                    &subject,
+                    Angle::from_degrees(r.alpha0_deg),
+                    Angle::from_degrees(deg),
+                )
+                .unwrap();
+                let a = equalise(
+                    &mut warm,
+                    &prepared,
+                    Pounds(r.weight_lb),
+                    &w,
+                    None,
+                    &protocol,
+                )
+                .unwrap();
+                let b = equalise(
+                    &mut Responder::new(),
+                    &prepared,
+                    Pounds(r.weight_lb),
+                    &w,
+                    None,
+                    &protocol,
+                )
+                .unwrap();
+                let df =
+                    (a.response.reaction_fraction.0[0] - b.response.reaction_fraction.0[0]).abs();
+                let dk = a
+                    .response
+                    .evaluation
+                    .activity_psi
+                    .0
+                    .iter()
+                    .zip(b.response.evaluation.activity_psi.0.iter())
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max);
                 if df.max(dk) > worst.0 {
-                    worst = (df.max(dk), format!("{} lb {} deg: f1 {} vs {}, max |dK| {dk}, eq {} vs {}", r.weight_lb, deg, a.response.reaction_fraction.0[0], b.response.reaction_fraction.0[0], a.equalised, b.equalised));
+                    worst = (
+                        df.max(dk),
+                        format!(
+                            "{} lb {} deg: f1 {} vs {}, max |dK| {dk}, eq {} vs {}",
+                            r.weight_lb,
+                            deg,
+                            a.response.reaction_fraction.0[0],
+                            b.response.reaction_fraction.0[0],
+                            a.equalised,
+                            b.equalised
+                        ),
+                    );
                 }
             }
         }
-        println!("bracket {}: worst {:e}: {}", protocol.bracket, worst.0, worst.1);
+        println!(
+            "bracket {}: worst {:e}: {}",
+            protocol.bracket, worst.0, worst.1
+        );
     }
 }
