@@ -159,56 +159,20 @@ pub fn equalise(
     });
 
     for (i, j) in brackets {
-        let (mut a, mut b) = (xs[i], xs[j]);
-        let (mut ga, mut gb) = (
-            scan[i].1.as_ref().map(|v| v.0).unwrap_or(f64::NAN),
-            scan[j].1.as_ref().map(|v| v.0).unwrap_or(f64::NAN),
-        );
-        let mut best: Option<(f64, f64, Response)> = None;
-        let mut side = 0i8;
-        for _ in 0..60 {
-            // Illinois: regula falsi that halves the stale end's weight.
-            let x = if ga != gb {
-                b - gb * (b - a) / (gb - ga)
-            } else {
-                0.5 * (a + b)
-            };
-            let x = if x > a.min(b) && x < a.max(b) {
-                x
-            } else {
-                0.5 * (a + b)
-            };
-            let Some((g, r)) = eval(x)? else { break };
-            if best.as_ref().is_none_or(|(_, bg, _)| g.abs() < bg.abs()) {
-                best = Some((x, g, r));
-            }
-            if g.abs() <= protocol.tolerance * 1e-3 || (b - a).abs() < 1e-12 {
-                break;
-            }
-            if g.signum() == gb.signum() {
-                b = x;
-                gb = g;
-                if side == 1 {
-                    ga *= 0.5;
-                }
-                side = 1;
-            } else {
-                a = x;
-                ga = g;
-                if side == -1 {
-                    gb *= 0.5;
-                }
-                side = -1;
-            }
-        }
-        if let Some((x, g, r)) = best
-            && g.abs() <= protocol.tolerance
+        let g_at = |k: usize| scan[k].1.as_ref().map_or(f64::NAN, |v| v.0);
+        let end = illinois(
+            ((xs[i], g_at(i)), (xs[j], g_at(j))),
+            protocol.tolerance * 1e-3,
+            &mut eval,
+        )?;
+        if let Some(end) = end
+            && end.g.abs() <= protocol.tolerance
         {
             return Ok(EqualisedPoint {
                 equalised: true,
-                spread: g + target,
-                within_thesis_range: x.abs() <= protocol.thesis_range,
-                response: r,
+                spread: end.g + target,
+                within_thesis_range: end.x.abs() <= protocol.thesis_range,
+                response: end.response,
                 qp_solves: responder.solves() - start,
             });
         }
@@ -233,4 +197,83 @@ pub fn equalise(
                     .into(),
         }),
     }
+}
+
+/// Where the Illinois iteration ended: the evaluated point with the smallest |g|, and the slope
+/// of g between the last two points it evaluated (a neighbouring search can start from it).
+pub(crate) struct IllinoisEnd {
+    /// The L1/L2 fraction.
+    pub(crate) x: f64,
+    /// g there: the spread minus its target.
+    pub(crate) g: f64,
+    /// The response there.
+    pub(crate) response: Response,
+    /// dg/dx between the last two evaluations, if there were two.
+    pub(crate) slope: Option<f64>,
+}
+
+/// The Illinois variant of regula falsi on `g` between the two ends of `bracket`, `(x, g(x))`
+/// with g of opposite signs: at most 60 steps, stopping when |g| <= `stop`, when the bracket has
+/// shrunk to nothing, or when `eval` has no answer at a point (a center of reaction on a
+/// ligament line, say). `eval` gives `(g, response)`. Returns the evaluated point closest to the
+/// root (`None` if `eval` never answered); whether it is close enough is the caller's rule.
+pub(crate) fn illinois<E>(
+    bracket: ((f64, f64), (f64, f64)),
+    stop: f64,
+    mut eval: impl FnMut(f64) -> Result<Option<(f64, Response)>, E>,
+) -> Result<Option<IllinoisEnd>, E> {
+    let ((mut a, mut ga), (mut b, mut gb)) = bracket;
+    let mut best: Option<(f64, f64, Response)> = None;
+    let mut last: Option<(f64, f64)> = None;
+    let mut slope = None;
+    let mut side = 0i8;
+    for _ in 0..60 {
+        // Regula falsi, which halves the weight of an end kept twice in a row; the bisection
+        // when the secant leaves the bracket.
+        let x = if ga != gb {
+            b - gb * (b - a) / (gb - ga)
+        } else {
+            0.5 * (a + b)
+        };
+        let x = if x > a.min(b) && x < a.max(b) {
+            x
+        } else {
+            0.5 * (a + b)
+        };
+        let Some((g, r)) = eval(x)? else { break };
+        if let Some((xl, gl)) = last
+            && x != xl
+        {
+            slope = Some((g - gl) / (x - xl));
+        }
+        last = Some((x, g));
+        let done = g.abs() <= stop || (b - a).abs() < 1e-12;
+        if best.as_ref().is_none_or(|(_, bg, _)| g.abs() < bg.abs()) {
+            best = Some((x, g, r));
+        }
+        if done {
+            break;
+        }
+        if g.signum() == gb.signum() {
+            b = x;
+            gb = g;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = x;
+            ga = g;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Ok(best.map(|(x, g, response)| IllinoisEnd {
+        x,
+        g,
+        response,
+        slope,
+    }))
 }

@@ -40,7 +40,7 @@ use lumbar_statics::{ConstraintKind, Weights};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::equalise::{Equalisation, EqualisedPoint, equalise, fractions};
+use crate::equalise::{Equalisation, EqualisedPoint, equalise, fractions, illinois};
 use crate::error::ScenarioError;
 use crate::response::{PointFields, PreparedPosture, Responder, Response};
 use crate::scenario::{Reaction, Scenario};
@@ -803,54 +803,15 @@ fn search_near(
         }
         (x0, g0) = (x1, g1);
     }
-    let ((mut a, mut ga), (mut b, mut gb)) = bracketed?;
     // The Illinois iteration of `equalise`, with its stopping rule.
-    let mut best: Option<(f64, f64, Response)> = None;
-    let mut last: Option<(f64, f64)> = None;
-    let mut side = 0i8;
-    for _ in 0..60 {
-        let x = if ga != gb {
-            b - gb * (b - a) / (gb - ga)
-        } else {
-            0.5 * (a + b)
-        };
-        let x = if x > a.min(b) && x < a.max(b) {
-            x
-        } else {
-            0.5 * (a + b)
-        };
-        let (g, r) = eval(x)?;
-        if let Some((xl, gl)) = last
-            && x != xl
-        {
-            slope = Some((g - gl) / (x - xl));
-        }
-        last = Some((x, g));
-        let done = g.abs() <= stop || (b - a).abs() < 1e-12;
-        if best.as_ref().is_none_or(|(_, bg, _)| g.abs() < bg.abs()) {
-            best = Some((x, g, r));
-        }
-        if done {
-            break;
-        }
-        if g.signum() == gb.signum() {
-            b = x;
-            gb = g;
-            if side == 1 {
-                ga *= 0.5;
-            }
-            side = 1;
-        } else {
-            a = x;
-            ga = g;
-            if side == -1 {
-                gb *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    let (x, g, r) = best?;
-    (g.abs() <= protocol.tolerance).then(|| accept(x, g, r, slope))
+    let end = match illinois(bracketed?, stop, |x| {
+        Ok::<_, std::convert::Infallible>(eval(x))
+    }) {
+        Ok(end) => end?,
+        Err(never) => match never {},
+    };
+    (end.g.abs() <= protocol.tolerance)
+        .then(|| accept(end.x, end.g, end.response, end.slope.or(slope)))
 }
 
 /// Runs load row `i` of the grid, angle by angle, with a responder of its own (the QP
