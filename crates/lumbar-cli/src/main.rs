@@ -198,22 +198,7 @@ enum QpCommand {
 enum ReproduceCommand {
     /// Table 8.1: stress-equalised lifts of 0-400 lb on the reference subject.
     #[command(name = "table-8-1")]
-    Table81 {
-        /// Output format on stdout.
-        #[arg(long, value_enum, default_value = "text")]
-        format: TableFormat,
-        /// Also write table_8_1.json and table_8_1.csv into this directory.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// The subject (default: the reference subject built into lumbar).
-        #[arg(long)]
-        subject: Option<PathBuf>,
-        /// Search the L1/L2 center of reaction within +/-BRACKET of the disc depth (default
-        /// 0.5: within the disc, as the thesis's figure 8.6; 1.5 is the wide search that
-        /// equalises the erect stance outside the disc).
-        #[arg(long, default_value_t = 0.5)]
-        bracket: f64,
-    },
+    Table81(FigArgs),
     /// Figure 8.4a: erector spinae and multifidus activity, 25 lb lift.
     #[command(name = "fig-8-4a")]
     Fig84a(FigArgs),
@@ -228,18 +213,21 @@ enum ReproduceCommand {
     Fig86(FigArgs),
 }
 
+/// The arguments of `lumbar reproduce ...`.
 #[derive(Debug, clap::Args)]
 struct FigArgs {
     /// Output format on stdout.
     #[arg(long, value_enum, default_value = "text")]
     format: TableFormat,
-    /// Also write NAME.json, NAME.csv and NAME.svg into this directory.
+    /// Also write the result as JSON and CSV, and its SVG plots, into this directory.
     #[arg(long)]
     out: Option<PathBuf>,
     /// The subject (default: the reference subject built into lumbar).
     #[arg(long)]
     subject: Option<PathBuf>,
-    /// For fig-8-6: the search bracket of the L1/L2 center, as for table-8-1.
+    /// For table-8-1 and fig-8-6: search the L1/L2 center of reaction within +/-BRACKET of the
+    /// disc depth (default 0.5: within the disc, as the thesis's figure 8.6; 1.5 is the wide
+    /// search that equalises the erect stance outside the disc).
     #[arg(long, default_value_t = 0.5)]
     bracket: f64,
 }
@@ -395,14 +383,14 @@ fn run(cli: Cli) -> Result<(), CliError> {
             }
         }
         Command::Reproduce {
-            what:
-                ReproduceCommand::Table81 {
-                    format,
-                    out,
-                    subject,
-                    bracket,
-                },
+            what: ReproduceCommand::Table81(args),
         } => {
+            let FigArgs {
+                format,
+                out,
+                subject,
+                bracket,
+            } = args;
             let s = subject_or_reference(subject.as_deref())?;
             let table = lumbar_scenarios::table_8_1::run(&s, &protocol(bracket)?)?;
             match format {
@@ -466,7 +454,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                     a,
                     "Figure 8.5: T_LIM = 130 lb until 48 deg (Floyd and Silver)",
                 ),
-                ReproduceCommand::Table81 { .. } | ReproduceCommand::Fig86(_) => {
+                ReproduceCommand::Table81(_) | ReproduceCommand::Fig86(_) => {
                     unreachable!("matched above")
                 }
             };
