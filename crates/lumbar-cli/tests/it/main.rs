@@ -3,6 +3,7 @@
 
 mod check;
 mod draw;
+mod invalid;
 mod model;
 mod sweep;
 

@@ -3,5 +3,6 @@
 #![allow(clippy::unwrap_used)]
 
 mod figures;
+mod invalid;
 mod response;
 mod table_8_1;

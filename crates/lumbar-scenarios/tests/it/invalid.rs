@@ -1,0 +1,91 @@
+//! The bad scenario files under `fixtures/invalid/scenario-*.toml` (tools/make_invalid_other.py):
+//! each is rejected with the error its first line announces (`# expect: Variant: text`), by
+//! the parser, the `[sweep]` validation, or (for a `# run:` file) by running its cases.
+
+use std::path::Path;
+
+use lumbar_anatomy::Subject;
+use lumbar_scenarios::ScenarioError;
+use lumbar_scenarios::scenario::{Scenario, run};
+use lumbar_scenarios::sweep::{SweepError, SweepSpec};
+
+fn scenario_variant(e: &ScenarioError) -> String {
+    match e {
+        ScenarioError::Anatomy(_) => "Anatomy".into(),
+        ScenarioError::Kinematics(_) => "Kinematics".into(),
+        ScenarioError::Statics(_) => "Statics".into(),
+        ScenarioError::Infeasible { .. } => "Infeasible".into(),
+        ScenarioError::Solver { .. } => "Solver".into(),
+        ScenarioError::Scenario(_) => "Scenario".into(),
+        _ => "unknown".into(),
+    }
+}
+
+fn sweep_variant(e: &SweepError) -> String {
+    match e {
+        SweepError::Input { input, .. } => format!("Input({input:?})"),
+        SweepError::NoSweepSection { .. } => "NoSweepSection".into(),
+        SweepError::TooLarge { .. } => "TooLarge".into(),
+        _ => "unknown".into(),
+    }
+}
+
+/// The error a scenario file gets, as (variant, message); `None` if it is accepted.
+fn error_of(path: &Path, text: &str) -> Option<(String, String)> {
+    let s = match Scenario::from_toml_str(text) {
+        Ok(s) => s,
+        Err(e) => return Some((scenario_variant(&e), e.to_string())),
+    };
+    let subject_path = path.parent().unwrap().join(s.subject.as_deref().unwrap());
+    let subject = Subject::from_toml_str(&std::fs::read_to_string(subject_path).unwrap()).unwrap();
+    if s.sweep.is_some() {
+        let checked = SweepSpec::from_scenario(&s).and_then(|spec| spec.validate(&subject));
+        if let Err(e) = checked {
+            return Some((sweep_variant(&e), e.to_string()));
+        }
+    }
+    match run(&s, &subject) {
+        Ok(_) => None,
+        Err(e) => Some((scenario_variant(&e), e.to_string())),
+    }
+}
+
+#[test]
+fn every_bad_scenario_file_gets_its_error() {
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/invalid"
+    ));
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    entries.sort();
+    let (mut checked, mut failures) = (0, Vec::new());
+    for path in entries {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !(name.starts_with("scenario-") && name.ends_with(".toml")) {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expect = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect: "))
+            .unwrap_or_else(|| panic!("{name}: first line must be `# expect: Variant: text`"));
+        let (want_variant, want_text) = expect.split_once(": ").unwrap();
+        match error_of(&path, &text) {
+            None => failures.push(format!("{name}: accepted, expected {want_variant}")),
+            Some((got, e)) if got != want_variant => {
+                failures.push(format!("{name}: got {got} ({e}), expected {want_variant}"));
+            }
+            Some((_, e)) if !e.contains(want_text) => {
+                failures.push(format!("{name}: message `{e}` lacks `{want_text}`"));
+            }
+            Some(_) => {}
+        }
+        checked += 1;
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(checked >= 15, "only {checked} bad scenario files found");
+}
