@@ -1,7 +1,9 @@
 //! End-to-end tests of the `lumbar` binary: each command run as a user runs it.
 #![allow(clippy::unwrap_used)]
 
+mod atomic;
 mod check;
+mod determinism;
 mod draw;
 mod invalid;
 mod model;
