@@ -2,6 +2,7 @@
 //! the figures' shapes.
 #![allow(clippy::unwrap_used)]
 
+mod continuity;
 mod figures;
 mod invalid;
 mod response;
