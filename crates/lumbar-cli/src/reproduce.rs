@@ -86,8 +86,8 @@ pub(crate) fn table_text(t: &Table) -> String {
 const LEVELS: [&str; 5] = ["L1L2", "L2L3", "L3L4", "L4L5", "L5S1"];
 const GROUPS: [&str; 7] = ["es", "mf", "ld", "ql", "ps", "ra", "ob"];
 
-/// The CSV columns of a point's fields, units in the names.
-fn fields_header() -> Vec<String> {
+/// The CSV columns of a point's fields, units in the names, in the order of [`fields_arrays`].
+pub(crate) fn fields_header() -> Vec<String> {
     let mut header: Vec<String> = LEVELS
         .iter()
         .map(|l| format!("reaction_fraction_{l}"))
@@ -108,22 +108,26 @@ fn fields_header() -> Vec<String> {
     header
 }
 
+/// A point's fields as arrays, in the order of [`fields_header`].
+pub(crate) fn fields_arrays(f: &PointFields) -> [&[f64]; 9] {
+    [
+        &f.reaction_fraction,
+        &f.activity_psi,
+        &f.shear_lb,
+        &f.compression_lb,
+        &f.net_ligament_tension_lb,
+        &f.ligament_strand_tension_lb,
+        &f.muscle_moment_inlb,
+        &f.ligament_moment_inlb,
+        &f.external_moment_inlb,
+    ]
+}
+
 fn fields_cells(f: &PointFields) -> Vec<String> {
-    let mut cells = Vec::with_capacity(47);
-    for arr in [
-        &f.reaction_fraction[..],
-        &f.activity_psi[..],
-        &f.shear_lb[..],
-        &f.compression_lb[..],
-        &f.net_ligament_tension_lb[..],
-        &f.ligament_strand_tension_lb[..],
-        &f.muscle_moment_inlb[..],
-        &f.ligament_moment_inlb[..],
-        &f.external_moment_inlb[..],
-    ] {
-        cells.extend(arr.iter().map(|v| v.to_string()));
-    }
-    cells
+    fields_arrays(f)
+        .iter()
+        .flat_map(|arr| arr.iter().map(|v| v.to_string()))
+        .collect()
 }
 
 /// One CSV row per point, every field, units in the column names.

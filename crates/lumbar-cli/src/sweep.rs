@@ -510,18 +510,6 @@ fn json_rows(run: &SweepRun) -> Vec<Vec<u8>> {
         .collect()
 }
 
-const LEVELS: [&str; 5] = ["L1L2", "L2L3", "L3L4", "L4L5", "L5S1"];
-const GROUPS: [&str; 7] = ["es", "mf", "ld", "ql", "ps", "ra", "ob"];
-const FIELD_STEMS: [&str; 7] = [
-    "shear_lb",
-    "compression_lb",
-    "net_ligament_tension_lb",
-    "ligament_strand_tension_lb",
-    "muscle_moment_inlb",
-    "ligament_moment_inlb",
-    "external_moment_inlb",
-];
-
 /// points.csv's header: the columns of `lumbar reproduce`'s CSV, plus the sweep's.
 pub(crate) fn csv_header() -> String {
     let mut h: Vec<String> = [
@@ -535,12 +523,7 @@ pub(crate) fn csv_header() -> String {
     ]
     .map(String::from)
     .to_vec();
-    h.extend(LEVELS.iter().map(|l| format!("reaction_fraction_{l}")));
-    h.extend(GROUPS.iter().map(|g| format!("activity_{g}_psi")));
-    for name in FIELD_STEMS {
-        let (stem, unit) = name.rsplit_once('_').unwrap_or((name, ""));
-        h.extend(LEVELS.iter().map(|l| format!("{stem}_{l}_{unit}")));
-    }
+    h.extend(crate::reproduce::fields_header());
     h.extend(
         [
             "objective",
@@ -555,20 +538,6 @@ pub(crate) fn csv_header() -> String {
 
 fn csv_quote(s: &str) -> String {
     format!("\"{}\"", s.replace('"', "\"\""))
-}
-
-fn fields_arrays(f: &PointFields) -> [&[f64]; 9] {
-    [
-        &f.reaction_fraction,
-        &f.activity_psi,
-        &f.shear_lb,
-        &f.compression_lb,
-        &f.net_ligament_tension_lb,
-        &f.ligament_strand_tension_lb,
-        &f.muscle_moment_inlb,
-        &f.ligament_moment_inlb,
-        &f.external_moment_inlb,
-    ]
 }
 
 /// Appends a number as JSON writes it (shortest round-trip digits, exponent for very small or
@@ -594,7 +563,7 @@ fn csv_point(s: &mut Vec<u8>, p: &SweepPoint) {
             if let Some(x) = v.spread {
                 number(s, x);
             }
-            for arr in fields_arrays(&v.fields) {
+            for arr in crate::reproduce::fields_arrays(&v.fields) {
                 for &x in arr {
                     s.push(b',');
                     number(s, x);
