@@ -38,9 +38,7 @@ use serde::Serialize;
 use crate::equalise::Equalisation;
 use crate::error::ScenarioError;
 use crate::response::Responder;
-use crate::table_8_1::{
-    RowResults, TablePoint, TableRow, ThesisRow, row_results, run_row, thesis_rows,
-};
+use crate::table_8_1::{RowResults, TableRow, ThesisRow, equalised_maxima, run_row, thesis_rows};
 
 const MM_PER_IN: f64 = 25.4;
 
@@ -543,12 +541,8 @@ pub struct CalibrationReport {
 /// A row's maxima over its equalised points only (Table 8.1 publishes equalised points; a
 /// point the protocol cannot equalise has no answer under it). All the points if none is.
 pub fn equalised_results(row: &TableRow) -> RowResults {
-    let equalised: Vec<TablePoint> = row.points.iter().filter(|p| p.equalised).cloned().collect();
-    if equalised.is_empty() {
-        row.results
-    } else {
-        row_results(&equalised)
-    }
+    // One rule, kept in table_8_1 (it is also what `TableRow::results` holds).
+    equalised_maxima(&row.points)
 }
 
 /// The relative errors of one row of a subject.
