@@ -4,6 +4,7 @@
 mod against_quadprog;
 mod common;
 mod files;
+mod fuzz_findings;
 mod invalid;
 mod maros_meszaros;
 mod outcomes;

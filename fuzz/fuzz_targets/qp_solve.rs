@@ -1,0 +1,186 @@
+//! The QP solver on arbitrary problems (up to 6 variables, 2 equalities, 6 inequalities,
+//! bounds): the answer is an error, an infeasible or not-positive-definite outcome, or a
+//! solution that passes its own Kuhn-Tucker check, relative to the data's scale.
+#![no_main]
+
+use arbitrary::{Result, Unstructured};
+use libfuzzer_sys::fuzz_target;
+use lumbar_qp::faer::{Col, Mat};
+use lumbar_qp::{ActiveSetSolver, Problem, Settings, Status};
+
+fn problem(u: &mut Unstructured<'_>) -> Result<Option<Problem>> {
+    let n = u.int_in_range(1usize..=6)?;
+    let range = [1.0, 1e3, 1e6][u.int_in_range(0usize..=2)?];
+    let mut g = Mat::<f64>::zeros(n, n);
+    if u.arbitrary()? {
+        // L L' + d I: positive definite unless d and L conspire.
+        let l = Mat::<f64>::from_fn(n, n, |_, _| 0.0);
+        let mut l = l;
+        for i in 0..n {
+            for j in 0..=i {
+                l[(i, j)] = lumbar_fuzz::number(u, range)?;
+            }
+        }
+        let d = lumbar_fuzz::number(u, 1.0)?.abs();
+        for i in 0..n {
+            for j in 0..n {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += l[(i, k)] * l[(j, k)];
+                }
+                g[(i, j)] = s + if i == j { d } else { 0.0 };
+            }
+        }
+    } else {
+        for i in 0..n {
+            for j in 0..=i {
+                let v = lumbar_fuzz::number(u, range)?;
+                g[(i, j)] = v;
+                g[(j, i)] = v;
+            }
+        }
+    }
+    let c = Col::<f64>::from_fn(n, |_| 0.0);
+    let mut c = c;
+    for i in 0..n {
+        c[i] = lumbar_fuzz::number(u, range)?;
+    }
+    let Ok(mut p) = Problem::new(g.as_ref(), c.as_ref()) else {
+        return Ok(None);
+    };
+    let me = u.int_in_range(0usize..=2)?;
+    if me > 0 {
+        let mut a = Mat::<f64>::zeros(me, n);
+        let mut b = Col::<f64>::zeros(me);
+        for i in 0..me {
+            for j in 0..n {
+                a[(i, j)] = lumbar_fuzz::number(u, range)?;
+            }
+            b[i] = lumbar_fuzz::number(u, range)?;
+        }
+        let Ok(q) = p.with_equalities(a.as_ref(), b.as_ref()) else {
+            return Ok(None);
+        };
+        p = q;
+    }
+    let mi = u.int_in_range(0usize..=6)?;
+    if mi > 0 {
+        let mut a = Mat::<f64>::zeros(mi, n);
+        let mut b = Col::<f64>::zeros(mi);
+        for i in 0..mi {
+            for j in 0..n {
+                a[(i, j)] = lumbar_fuzz::number(u, range)?;
+            }
+            b[i] = lumbar_fuzz::number(u, range)?;
+        }
+        let Ok(q) = p.with_inequalities(a.as_ref(), b.as_ref()) else {
+            return Ok(None);
+        };
+        p = q;
+    }
+    if u.arbitrary()? {
+        let mut lo = vec![f64::NEG_INFINITY; n];
+        let mut hi = vec![f64::INFINITY; n];
+        for j in 0..n {
+            if u.arbitrary()? {
+                lo[j] = lumbar_fuzz::number(u, range)?;
+            }
+            if u.arbitrary()? {
+                hi[j] = lumbar_fuzz::number(u, range)?;
+            }
+        }
+        let Ok(q) = p.with_bounds(&lo, &hi) else {
+            return Ok(None);
+        };
+        p = q;
+    }
+    Ok(Some(p))
+}
+
+fn max_abs(it: impl IntoIterator<Item = f64>) -> f64 {
+    it.into_iter().fold(0.0, |a, v| a.max(v.abs()))
+}
+
+/// The largest magnitude in the problem's data.
+fn data_max(p: &Problem) -> f64 {
+    let n = p.n();
+    let g = p.hessian();
+    let ae = p.equality_matrix();
+    let ai = p.inequality_matrix();
+    max_abs(
+        (0..n)
+            .flat_map(|i| (0..n).map(move |j| g[(i, j)]))
+            .chain((0..n).map(|i| p.linear()[i]))
+            .chain((0..ae.nrows()).flat_map(|i| (0..n).map(move |j| ae[(i, j)])))
+            .chain((0..ai.nrows()).flat_map(|i| (0..n).map(move |j| ai[(i, j)])))
+            .chain((0..p.n_equalities()).map(|i| p.equality_rhs()[i]))
+            .chain((0..p.n_inequalities()).map(|i| p.inequality_lower()[i])),
+    )
+}
+
+fuzz_target!(|data: &[u8]| {
+    let mut u = Unstructured::new(data);
+    let Ok(Some(p)) = problem(&mut u) else {
+        return;
+    };
+    let mut solver = ActiveSetSolver::new(Settings::default()).expect("default settings");
+    let Ok(status) = solver.solve(&p) else {
+        return;
+    };
+    match status {
+        Status::Infeasible { .. } | Status::NotPositiveDefinite { .. } => {}
+        Status::Optimal => {
+            let n = p.n();
+            let x: Vec<f64> = (0..n).map(|i| solver.x()[i]).collect();
+            assert!(x.iter().all(|v| v.is_finite()), "optimal x {x:?}");
+            let xmax = max_abs(x.iter().copied());
+            let g = p.hessian();
+            let gmax = max_abs((0..n).flat_map(|i| (0..n).map(move |j| g[(i, j)])));
+            let ae = p.equality_matrix();
+            let ai = p.inequality_matrix();
+            let amax = max_abs(
+                (0..ae.nrows())
+                    .flat_map(|i| (0..n).map(move |j| ae[(i, j)]))
+                    .chain((0..ai.nrows()).flat_map(|i| (0..n).map(move |j| ai[(i, j)]))),
+            );
+            let bmax = max_abs(
+                (0..p.n_equalities())
+                    .map(|i| p.equality_rhs()[i])
+                    .chain((0..p.n_inequalities()).map(|i| p.inequality_lower()[i])),
+            );
+            let cmax = max_abs((0..n).map(|i| p.linear()[i]));
+            let m = solver.multipliers();
+            let lmax = max_abs(
+                m.equalities
+                    .iter()
+                    .chain(m.inequalities)
+                    .chain(m.lower)
+                    .chain(m.upper)
+                    .copied(),
+            );
+            let scale = 1.0 + (gmax + amax) * xmax + bmax + cmax + xmax;
+            let k = solver.kkt();
+            let rel = 1e-6;
+            assert!(k.primal <= rel * scale, "{k:?}, scale {scale}, x {x:?}");
+            assert!(
+                k.dual <= rel * (1.0 + lmax),
+                "{k:?}, multipliers up to {lmax}"
+            );
+            assert!(
+                k.stationarity <= rel * (scale + amax * lmax),
+                "{k:?}, scale {scale}, multipliers up to {lmax}"
+            );
+            assert!(
+                k.complementarity <= rel * scale * (1.0 + lmax),
+                "{k:?}, scale {scale}, multipliers up to {lmax}"
+            );
+        }
+        // Rounding to a non-finite number is the honest answer when the data are so large
+        // that the optimum or the objective overflows f64 (found by this target: c = -1e300).
+        Status::NumericalBreakdown if data_max(&p) >= 1e150 => {}
+        other => panic!(
+            "the solver answered {other:?} on {}",
+            lumbar_qp::file::problem_to_json(&p).unwrap_or_default()
+        ),
+    }
+});
