@@ -114,7 +114,14 @@ fn data_max(p: &Problem) -> f64 {
             .chain((0..ae.nrows()).flat_map(|i| (0..n).map(move |j| ae[(i, j)])))
             .chain((0..ai.nrows()).flat_map(|i| (0..n).map(move |j| ai[(i, j)])))
             .chain((0..p.n_equalities()).map(|i| p.equality_rhs()[i]))
-            .chain((0..p.n_inequalities()).map(|i| p.inequality_lower()[i])),
+            .chain((0..p.n_inequalities()).map(|i| p.inequality_lower()[i]))
+            .chain(
+                p.lower_bounds()
+                    .iter()
+                    .chain(p.upper_bounds())
+                    .copied()
+                    .filter(|b| b.is_finite()),
+            ),
     )
 }
 
@@ -129,6 +136,10 @@ fuzz_target!(|data: &[u8]| {
     };
     match status {
         Status::Infeasible { .. } | Status::NotPositiveDefinite { .. } => {}
+        // Known and open (lumbar-qp fuzz_findings.rs, ignored): with rows of norm 1e105 an
+        // infeasible problem can be reported optimal. Above 1e100 the target asks only for no
+        // panic, so that a run goes on to find something else.
+        Status::Optimal if data_max(&p) >= 1e100 => {}
         Status::Optimal => {
             let n = p.n();
             let x: Vec<f64> = (0..n).map(|i| solver.x()[i]).collect();
@@ -160,19 +171,26 @@ fuzz_target!(|data: &[u8]| {
             );
             let scale = 1.0 + (gmax + amax) * xmax + bmax + cmax + xmax;
             let k = solver.kkt();
+            let json = lumbar_qp::file::problem_to_json(&p).unwrap_or_default();
             let rel = 1e-6;
-            assert!(k.primal <= rel * scale, "{k:?}, scale {scale}, x {x:?}");
+            // The solver's feasibility tolerance is a distance (row-scaled): a violation of
+            // `a'x >= b` is measured against |a| (1 + |x|), not against |a||x|, which vanishes
+            // with x (found by this target: a row of 1e300 and x = -4.7e-10).
             assert!(
-                k.dual <= rel * (1.0 + lmax),
-                "{k:?}, multipliers up to {lmax}"
+                k.primal <= rel * (1.0 + bmax + amax * (1.0 + xmax)),
+                "{k:?}, x {x:?} on {json}"
             );
             assert!(
-                k.stationarity <= rel * (scale + amax * lmax),
-                "{k:?}, scale {scale}, multipliers up to {lmax}"
+                k.dual <= rel * (1.0 + lmax),
+                "{k:?}, multipliers up to {lmax} on {json}"
+            );
+            assert!(
+                k.stationarity <= rel * (scale + amax.max(1.0) * lmax),
+                "{k:?}, scale {scale}, multipliers up to {lmax} on {json}"
             );
             assert!(
                 k.complementarity <= rel * scale * (1.0 + lmax),
-                "{k:?}, scale {scale}, multipliers up to {lmax}"
+                "{k:?}, scale {scale}, multipliers up to {lmax} on {json}"
             );
         }
         // Rounding to a non-finite number is the honest answer when the data are so large

@@ -22,3 +22,46 @@ fn a_linear_term_of_1e300_is_a_numerical_breakdown_not_a_panic() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
 }
+
+/// fuzz/seeds/qp_solve/optimal-but-infeasible-rows-3e105: x fixed at 70588 by its bounds, and
+/// the rows -3.1e105 x >= -3.1e105 (x <= 1) and -3.1e105 x >= 70588 (x <= -2.3e-101) cannot
+/// hold; the solver reports `Optimal` at x = 70588. (The same defect with rows of norm 1,
+/// `x = 2` and `x <= 1`, is reported `infeasible`: the scale of the rows matters.)
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 2.2093772139802785e110, dual:
+/// 0.0, complementarity: 0.0, stationarity: 0.0 }, x [70588.23531055274]`.
+#[test]
+#[ignore = "open (issue 8 fuzzing): a fixed variable violating rows of norm 3e105 is reported optimal; see docs/reliability.md"]
+fn a_fixed_variable_violating_rows_of_norm_3e105_is_not_optimal() {
+    let text = r#"{"n": 1, "hessian": [[2214430.0137740034]], "linear": [70588.23531055274],
+        "inequalities": {"matrix": [[-3.1299510524099795e105], [-3.1299510524099795e105], [70588.23531055274]],
+                         "lower": [-3.1299510524099795e105, 70588.23531055274, 70588.23531055274]},
+        "bounds": {"lower": [70588.23531055274], "upper": [70588.23531055274]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    let status = s.solve(&p).unwrap();
+    assert!(matches!(status, Status::Infeasible { .. }), "{status:?}");
+}
+
+/// fuzz/seeds/qp_solve/stationarity-1e-6-of-multipliers: a nearly singular G (L L' with
+/// eigenvalues down to about 1e-10) and one row 6.7e-8 x0 >= 0 with a multiplier of 1.2e5.
+/// The solver reports `Optimal` with a stationarity residual of 0.175 where |Gx| is about 85.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 0.0, dual: 0.0, complementarity:
+/// 0.0, stationarity: 0.1751776708810051 }, scale 85.07486081862163, multipliers up to
+/// 122235.98160052476`.
+#[test]
+#[ignore = "open (issue 8 fuzzing): on a nearly singular G the reported optimum's stationarity residual is 2e-3 of |Gx|; see docs/reliability.md"]
+fn a_nearly_singular_hessian_gives_a_stationary_optimum() {
+    let text = r#"{"n": 4, "hessian": [
+        [0.00020034571410351747, -0.005307965126271456, -1.2984534627140072e-9, -0.009288794288985405],
+        [-0.005307965126271456, 0.14063033874302774, 3.4401719172081624e-8, 0.24592458942645212],
+        [-1.2984534627140072e-9, 3.4401719172081624e-8, 9.168641191187975e-10, 6.011895411621122e-8],
+        [-0.009288794288985405, 0.24592458942645212, 6.011895411621122e-8, 0.46191498888606697]],
+        "linear": [5.634125447905054e-103, 0.21492987322384952, -0.0, 0.5078126962798707],
+        "inequalities": {"matrix": [[6.65895641160149e-8, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]],
+                         "lower": [0.0, 0.0, 0.0]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let k = s.kkt();
+    assert!(k.stationarity <= 1e-6 * 100.0, "{k:?}");
+}
