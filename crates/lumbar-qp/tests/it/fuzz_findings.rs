@@ -65,3 +65,21 @@ fn a_nearly_singular_hessian_gives_a_stationary_optimum() {
     let k = s.kkt();
     assert!(k.stationarity <= 1e-6 * 100.0, "{k:?}");
 }
+
+/// fuzz/seeds/qp_solve/optimal-but-infeasible-hessian-4e-91: G = 4.5e-91 (positive, so the
+/// Cholesky check passes), rows 0.35 x >= 0.35 (x >= 1) and bounds x <= 0.35: infeasible,
+/// reported `Optimal` at x = 0 (with G = 1 it is reported `infeasible`).
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 0.35294117655276375, dual: 0.0,
+/// complementarity: 1.588236121495525e-91, stationarity: 0.0 }, x [0.0]`.
+#[test]
+#[ignore = "open (issue 8 fuzzing): with G = 4.5e-91 an infeasible problem is reported optimal; see docs/reliability.md"]
+fn an_infeasible_problem_with_a_hessian_of_4e_91_is_not_optimal() {
+    let text = r#"{"n": 1, "hessian": [[4.4759381595361623e-91]], "linear": [0.35294117655276375],
+        "inequalities": {"matrix": [[0.35294117655276375], [0.35294117655276375], [0.35294117655276375]],
+                         "lower": [0.35294117655276375, 0.35294117655276375, 0.35294117655276375]},
+        "bounds": {"lower": [4.5000023431895825e-91], "upper": [0.3529440375757143]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    let status = s.solve(&p).unwrap();
+    assert!(matches!(status, Status::Infeasible { .. }), "{status:?}");
+}
