@@ -130,46 +130,57 @@ fn fields_cells(f: &PointFields) -> Vec<String> {
         .collect()
 }
 
+/// A CSV with the `leading` columns, then a point's fields, its objective and its QP solves;
+/// `rows` gives each point's leading cells and the rest.
+fn points_csv<'a>(
+    leading: &[&str],
+    rows: impl Iterator<Item = (Vec<String>, &'a PointFields, f64, usize)>,
+) -> String {
+    let mut header: Vec<String> = leading.iter().map(|c| (*c).to_owned()).collect();
+    header.extend(fields_header());
+    header.push("objective".into());
+    header.push("qp_solves".into());
+    let mut s = header.join(",") + "\n";
+    for (mut cells, fields, objective, qp_solves) in rows {
+        cells.extend(fields_cells(fields));
+        cells.push(objective.to_string());
+        cells.push(qp_solves.to_string());
+        let _ = writeln!(s, "{}", cells.join(","));
+    }
+    s
+}
+
 /// One CSV row per point, every field, units in the column names.
 pub(crate) fn table_csv(t: &Table) -> String {
-    let mut s = String::new();
-    let mut header: Vec<String> = [
+    let leading = [
         "weight_lb",
         "alpha0_deg",
         "flexion_deg",
         "equalised",
         "within_thesis_range",
         "spread",
-    ]
-    .map(String::from)
-    .to_vec();
-    header.extend(fields_header());
-    header.push("objective".into());
-    header.push("qp_solves".into());
-    let _ = writeln!(s, "{}", header.join(","));
-    for r in &t.rows {
-        for p in &r.points {
-            let mut cells = vec![
-                r.weight_lb.to_string(),
-                r.alpha0_deg.to_string(),
-                p.flexion_deg.to_string(),
-                p.equalised.to_string(),
-                p.within_thesis_range.to_string(),
-                p.spread.to_string(),
-            ];
-            cells.extend(fields_cells(&p.fields));
-            cells.push(p.objective.to_string());
-            cells.push(p.qp_solves.to_string());
-            let _ = writeln!(s, "{}", cells.join(","));
-        }
-    }
-    s
+    ];
+    points_csv(
+        &leading,
+        t.rows.iter().flat_map(|r| {
+            r.points.iter().map(move |p| {
+                let cells = vec![
+                    r.weight_lb.to_string(),
+                    r.alpha0_deg.to_string(),
+                    p.flexion_deg.to_string(),
+                    p.equalised.to_string(),
+                    p.within_thesis_range.to_string(),
+                    p.spread.to_string(),
+                ];
+                (cells, &p.fields, p.objective, p.qp_solves)
+            })
+        }),
+    )
 }
 
 /// One CSV row per point of a scenario run.
 pub(crate) fn run_csv(run: &ScenarioRun) -> String {
-    let mut s = String::new();
-    let mut header: Vec<String> = [
+    let leading = [
         "case",
         "load_lb",
         "alpha0_deg",
@@ -183,31 +194,24 @@ pub(crate) fn run_csv(run: &ScenarioRun) -> String {
         "equalised",
         "within_thesis_range",
         "spread",
-    ]
-    .map(String::from)
-    .to_vec();
-    header.extend(fields_header());
-    header.push("objective".into());
-    header.push("qp_solves".into());
-    let _ = writeln!(s, "{}", header.join(","));
-    for p in &run.points {
-        let mut cells = vec![
-            format!("\"{}\"", p.case.replace('"', "'")),
-            p.load_lb.to_string(),
-            p.alpha0_deg.to_string(),
-            p.flexion_deg.to_string(),
-        ];
-        cells.extend(p.weights.iter().map(|w| w.to_string()));
-        cells.push(p.t_lim_lb.map(|t| t.to_string()).unwrap_or_default());
-        cells.push(p.equalised.to_string());
-        cells.push(p.within_thesis_range.to_string());
-        cells.push(p.spread.to_string());
-        cells.extend(fields_cells(&p.fields));
-        cells.push(p.objective.to_string());
-        cells.push(p.qp_solves.to_string());
-        let _ = writeln!(s, "{}", cells.join(","));
-    }
-    s
+    ];
+    points_csv(
+        &leading,
+        run.points.iter().map(|p| {
+            let mut cells = vec![
+                format!("\"{}\"", p.case.replace('"', "'")),
+                p.load_lb.to_string(),
+                p.alpha0_deg.to_string(),
+                p.flexion_deg.to_string(),
+            ];
+            cells.extend(p.weights.iter().map(|w| w.to_string()));
+            cells.push(p.t_lim_lb.map(|t| t.to_string()).unwrap_or_default());
+            cells.push(p.equalised.to_string());
+            cells.push(p.within_thesis_range.to_string());
+            cells.push(p.spread.to_string());
+            (cells, &p.fields, p.objective, p.qp_solves)
+        }),
+    )
 }
 
 /// A scenario run as text: the activity of every group and the L5/S1 loads per point.
