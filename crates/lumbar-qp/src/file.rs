@@ -314,7 +314,8 @@ pub struct Report {
     /// For an infeasible problem: constraints that cannot hold together.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub conflicting: Vec<ConstraintId>,
-    /// For an infeasible problem, the least largest violation; for a non-positive-definite
+    /// For an infeasible problem, the largest violation at phase 1's optimum (see
+    /// [`Status::Infeasible`](crate::Status::Infeasible)); for a non-positive-definite
     /// Hessian, the failed Cholesky pivot value.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub detail: Option<f64>,

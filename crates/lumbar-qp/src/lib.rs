@@ -97,12 +97,18 @@
 //! ## What appendix D leaves out
 //!
 //! * **Phase 1.** If the start is infeasible, the solver minimises one elastic variable
-//!   `s >= 0` over `a_i'x + s >= b_i` (all inequalities and bounds), with the equalities held,
-//!   by the same active-set machinery in `n + 1` dimensions with `J = I` (an LP: steepest
-//!   descent in the null space, the ratio test without the unit step cap). It stops as soon
-//!   as `s` reaches 0. If the LP optimum has `s > 0` the problem is infeasible, and the
-//!   constraints with positive multipliers at that optimum are a certificate (Farkas): they
-//!   cannot all hold at once.
+//!   `s >= 0` over `a_i'x + |a_i| s >= b_i` (all inequalities and bounds), with the equalities
+//!   held, by the same active-set machinery in `n + 1` dimensions with `J = I` (an LP: steepest
+//!   descent in the null space, the ratio test without the unit step cap). `s` is a distance
+//!   in x-space, so rows of any scale are relaxed alike (with a coefficient 1, a row of norm
+//!   1e105 made `s` look dependent on it). It stops as soon as `s` reaches 0. If the LP optimum
+//!   has `s > 0` and a violation beyond the feasibility tolerance is left (from fresh
+//!   residuals), the problem is infeasible, and the constraints with positive (normalised)
+//!   multipliers at that optimum are a certificate (Farkas): they cannot all hold at once.
+//! * **Cancellation.** A crash move that cancels most of `x` (a tiny or nearly singular `G`
+//!   puts the first minimiser far away) leaves `x` and the residuals updated along it with
+//!   rounding of the size of the move; the point and the residuals are then recomputed from
+//!   scratch.
 //! * **Degeneracy and cycling.** Blocking constraints are always independent of the working
 //!   set in exact arithmetic; numerically each addition is checked and a dependent candidate
 //!   is skipped for that step. After a run of zero-length steps the selection of the

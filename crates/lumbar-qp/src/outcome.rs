@@ -103,7 +103,8 @@ pub enum Outcome {
         /// Constraints that cannot all hold together (the rows with positive multipliers at
         /// the optimum of the phase-1 problem: a Farkas certificate).
         conflicting: Vec<ConstraintId>,
-        /// The least largest violation phase 1 reached, in the units of the rows.
+        /// The largest violation, in the units of the rows, at phase 1's optimum (the point
+        /// with the least largest violation measured as a distance, `violation_i / |a_i|`).
         violation: f64,
         /// Iterations used.
         iterations: usize,

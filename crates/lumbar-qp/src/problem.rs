@@ -131,10 +131,19 @@ fn transposed(m: MatRef<'_, f64>) -> Vec<f64> {
 }
 
 /// Euclidean norm of each contiguous column of length `n`.
+/// Euclidean norms of the rows, scaled by each row's largest entry so that rows with entries
+/// beyond 1e154 (whose squares overflow) or below 1e-154 (whose squares underflow) get their
+/// true norm, not infinity or 0.
 fn row_norms(normals: &[f64], n: usize) -> Vec<f64> {
     normals
         .chunks_exact(n)
-        .map(|a| a.iter().map(|v| v * v).sum::<f64>().sqrt())
+        .map(|a| {
+            let big = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            if big == 0.0 {
+                return 0.0;
+            }
+            big * a.iter().map(|v| (v / big) * (v / big)).sum::<f64>().sqrt()
+        })
         .collect()
 }
 

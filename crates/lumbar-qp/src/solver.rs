@@ -26,10 +26,11 @@ pub enum Status {
     /// `x` is optimal: feasible and Kuhn-Tucker conditions satisfied to tolerance.
     Optimal,
     /// No point satisfies all constraints. [`ActiveSetSolver::conflicting`] names a set of
-    /// constraints that cannot hold together; `violation` is the least achievable largest
-    /// violation found by phase 1.
+    /// constraints that cannot hold together; `violation` is the largest violation at the
+    /// point where phase 1 stopped.
     Infeasible {
-        /// The least largest violation (in the units of the rows) phase 1 could reach.
+        /// The largest violation (in the units of the rows) at phase 1's optimum, the point
+        /// with the least largest violation measured as a distance (`violation_i / |a_i|`).
         violation: f64,
     },
     /// `G` is not positive definite: the Cholesky pivot `pivot` was `value <= 0` (or too
@@ -63,6 +64,10 @@ const STATIONARY_TINY: f64 = 1e-14;
 /// is feasible to rounding, not just to tolerance (a row left violated by 1e-9 would move x by
 /// ~1e-6 on an ill-conditioned degenerate vertex).
 const CRASH_TINY: f64 = 1e-12;
+/// A move `tau p` larger than this times `1 + |x|_inf` of the point it reaches has cancelled
+/// more than three digits of `x`: the point and the residuals updated along it are recomputed
+/// from scratch (rounding of `2e-16 * 1e3` stays below `CRASH_TINY`).
+const CANCELLATION: f64 = 1e3;
 /// Zero-length steps in a row before the anti-cycling (Bland) rule takes over.
 const DEGENERATE_RUN: usize = 3;
 /// Residuals are recomputed from scratch (not updated) every this many iterations.
@@ -135,6 +140,10 @@ struct Workspace {
     res: Vec<f64>,
     ap: Vec<f64>,
     anorm: Vec<f64>,
+    /// The coefficient `e_k` of the elastic variable in phase 1's `a_k'x + e_k s >= b_k`:
+    /// `|a_k|` for a row (1 for a zero row), 1 for a bound, so that `s` is a distance in
+    /// x-space, whatever the scale of the rows.
+    elastic: Vec<f64>,
     skip: Vec<bool>,
     /// finite, non-fixed lower bounds / upper bounds; fixed variables
     lo_idx: Vec<usize>,
@@ -388,7 +397,12 @@ impl Workspace {
         ] {
             resize(v, n1, 0.0);
         }
-        for v in [&mut self.res, &mut self.ap, &mut self.anorm] {
+        for v in [
+            &mut self.res,
+            &mut self.ap,
+            &mut self.anorm,
+            &mut self.elastic,
+        ] {
             resize(v, m, 0.0);
         }
         resize(&mut self.skip, m, false);
@@ -494,8 +508,13 @@ impl Workspace {
     fn jt_normal(&mut self, pb: &Problem, k: usize, phase1: bool) {
         let (nd, ld, n) = (self.nd, self.ld, self.n);
         let kind = self.kind(k);
-        let elastic = matches!(kind, Kind::Elastic) || (phase1 && !self.is_equality(k));
-        let e = if elastic { 1.0 } else { 0.0 };
+        let e = if matches!(kind, Kind::Elastic) {
+            1.0
+        } else if phase1 && !self.is_equality(k) {
+            self.elastic[k]
+        } else {
+            0.0
+        };
         let (row, sign, var) = match kind {
             Kind::Eq(i) => (Some(&pb.eq_normals[i * n..i * n + n]), 0.0, 0),
             Kind::Ineq(i) if pb.ineq_unit[i].0 != usize::MAX => {
@@ -786,6 +805,10 @@ impl Workspace {
             self.anorm[..me].copy_from_slice(&pb.eq_norms);
             self.anorm[me..me + mi].copy_from_slice(&pb.ineq_norms);
             self.anorm[me + mi..].fill(1.0);
+            for k in 0..self.m {
+                let an = self.anorm[k];
+                self.elastic[k] = if an > 0.0 && an.is_finite() { an } else { 1.0 };
+            }
             resize(&mut self.cache_eq, pb.eq_normals.len(), 0.0);
             self.cache_eq.copy_from_slice(&pb.eq_normals);
             resize(&mut self.cache_ineq, pb.ineq_normals.len(), 0.0);
@@ -895,7 +918,7 @@ impl Workspace {
         // not, phase 1 starts from where it stopped.
         let dep = st.dependency_tolerance;
         // the point with the least largest violation seen, where phase 1 starts if needed
-        let (mut best, mut best_k) = (worst, worst_k);
+        let mut best = worst;
         self.x_save[..n].copy_from_slice(&self.x[..n]);
         let mut rounds = 0;
         while worst_k != NOT_IN && rounds < 3 * n && self.iterations < st.max_iterations {
@@ -931,6 +954,10 @@ impl Workspace {
                 self.residuals(pb);
                 let xs = norm_inf(&self.x[..n]);
                 (worst, worst_k) = self.most_violated(pb, CRASH_TINY, xs);
+                if worst_k != NOT_IN && worst < best {
+                    best = worst;
+                    self.x_save[..n].copy_from_slice(&self.x[..n]);
+                }
                 continue;
             }
             // The new minimiser is x + tau z with z = J2 J2'a_k (G-conjugate to the working
@@ -950,23 +977,33 @@ impl Workspace {
             self.add_column_with(k, true);
             self.iterations += 1;
             (worst, worst_k) = self.crash_move(pb, CRASH_TINY, tau);
+            if tau.abs() * norm_inf(&self.p[..n]) > CANCELLATION * (1.0 + norm_inf(&self.x[..n])) {
+                // The move cancelled most of x (a nearly singular or tiny G puts the previous
+                // minimiser far away): x + tau z and the residuals updated by tau a'z carry
+                // rounding of the size of the move, not of x. Recompute both from scratch.
+                self.eqp_point(pb);
+                if !self.x[..n].iter().all(|v| v.is_finite()) {
+                    self.x.fill(0.0);
+                    return Status::NumericalBreakdown;
+                }
+                self.residuals(pb);
+                let xs = norm_inf(&self.x[..n]);
+                (worst, worst_k) = self.most_violated(pb, CRASH_TINY, xs);
+            }
             if worst_k != NOT_IN && worst < best {
-                (best, best_k) = (worst, worst_k);
+                best = worst;
                 self.x_save[..n].copy_from_slice(&self.x[..n]);
             }
         }
         if worst_k != NOT_IN && self.most_violated(pb, ftol, 0.0).1 == NOT_IN {
             worst_k = NOT_IN; // what is left is within the feasibility tolerance
         }
+        let mut stationary = true;
         if worst_k != NOT_IN {
             // the crash failed: phase 1 from the least violated point it saw
             self.x[..n].copy_from_slice(&self.x_save[..n]);
             self.residuals(pb);
-            (worst, worst_k) = (best, best_k);
-        }
-        let mut stationary = true;
-        if worst_k != NOT_IN {
-            match self.phase1(pb, st, worst_k, worst) {
+            match self.phase1(pb, st) {
                 Ok(()) => stationary = false,
                 Err(status) => {
                     self.finish(pb, false);
@@ -1117,11 +1154,12 @@ impl Workspace {
         let mut best = f64::INFINITY;
         let mut best_k = NOT_IN;
         let mut best_rate = 0.0;
+        // `ap` and `res` include the elastic part in phase 1: `e_k p_s` and `e_k s`
         let mut consider = |k: usize, ap: f64, res: f64, anorm: f64, skip: bool| {
             if ap < 0.0 && !skip {
                 let rate = -ap / anorm;
                 if rate > thr {
-                    let alpha = (res + s).max(0.0) / -ap;
+                    let alpha = res.max(0.0) / -ap;
                     let better = alpha < best
                         || (alpha == best && if bland { k < best_k } else { rate > best_rate });
                     if better {
@@ -1138,7 +1176,14 @@ impl Workspace {
             if self.pos[k] != NOT_IN {
                 continue;
             }
-            consider(k, self.ap[k] + ps, self.res[k], self.anorm[k], self.skip[k]);
+            let e = self.elastic[k];
+            consider(
+                k,
+                self.ap[k] + ps * e,
+                self.res[k] + s * e,
+                self.anorm[k],
+                self.skip[k],
+            );
         }
         for &j in &self.lo_idx {
             let k = me + mi + j;
@@ -1146,7 +1191,7 @@ impl Workspace {
                 continue;
             }
             self.ap[k] = p[j];
-            consider(k, p[j] + ps, self.res[k], 1.0, self.skip[k]);
+            consider(k, p[j] + ps, self.res[k] + s, 1.0, self.skip[k]);
         }
         for &j in &self.up_idx {
             let k = me + mi + n + j;
@@ -1154,7 +1199,7 @@ impl Workspace {
                 continue;
             }
             self.ap[k] = -p[j];
-            consider(k, ps - p[j], self.res[k], 1.0, self.skip[k]);
+            consider(k, ps - p[j], self.res[k] + s, 1.0, self.skip[k]);
         }
         if phase1 {
             let k = self.m - 1; // the elastic bound s >= 0
@@ -1198,10 +1243,34 @@ impl Workspace {
         self.skip.fill(false);
     }
 
-    /// Phase 1: minimise the elastic variable `s` from `(x, s0)`.
-    fn phase1(&mut self, pb: &Problem, st: &Settings, first: usize, s0: f64) -> Result<(), Status> {
+    /// The largest scaled violation `-res_k / e_k` of an inequality-like constraint (rows and
+    /// non-fixed bounds) and its index: the elastic variable at which phase 1 starts.
+    fn largest_scaled_violation(&self) -> (f64, usize) {
+        let (n, me, mi) = (self.n, self.me, self.mi);
+        let mut worst = 0.0_f64;
+        let mut worst_k = NOT_IN;
+        let ks = (me..me + mi)
+            .chain(self.lo_idx.iter().map(|&j| me + mi + j))
+            .chain(self.up_idx.iter().map(|&j| me + mi + n + j));
+        for k in ks {
+            let v = -self.res[k] / self.elastic[k];
+            if v > worst {
+                worst = v;
+                worst_k = k;
+            }
+        }
+        (worst, worst_k)
+    }
+
+    /// Phase 1: minimise the elastic variable `s` over `a_k'x + e_k s >= b_k` (equalities
+    /// held) from the current `x` (residuals current) and the least `s` that makes it feasible.
+    fn phase1(&mut self, pb: &Problem, st: &Settings) -> Result<(), Status> {
         let n = self.n;
         let dep = st.dependency_tolerance;
+        let (s0, first) = self.largest_scaled_violation();
+        if first == NOT_IN {
+            return Ok(());
+        }
         self.reset_phase1();
         self.x[n] = s0;
         for k in 0..self.m - 1 {
@@ -1238,27 +1307,27 @@ impl Workspace {
                     self.clear_skips();
                     continue;
                 }
-                // LP optimum with s > 0: infeasible unless s is within tolerance.
-                let s = self.x[n];
-                let bmax = self
-                    .w
-                    .iter()
-                    .map(|&k| self.rhs(pb, k).abs())
-                    .fold(0.0, f64::max);
-                if s <= st.feasibility_tolerance * (1.0 + bmax) {
+                // LP optimum with s > 0: infeasible unless every violation left (in the units
+                // of the rows, from fresh residuals) is within the feasibility tolerance.
+                self.residuals(pb);
+                let (violation, _) = self.most_violated(pb, 0.0, 0.0);
+                if self.most_violated(pb, st.feasibility_tolerance, 0.0).1 == NOT_IN {
                     self.x[n] = 0.0;
                     break;
                 }
-                let lmax = norm_inf(&self.lam[..t]);
+                // Multipliers compared as those of normalised rows (lambda_k |a_k|): a row of
+                // norm 1e105 has a multiplier 1e-105 times that of a bound of the same weight.
+                let scaled = |i: usize| self.lam[i] * self.anorm[self.w[i]];
+                let lmax = (0..t).map(|i| scaled(i).abs()).fold(0.0, f64::max);
                 for i in 0..t {
                     let k = self.w[i];
                     if matches!(self.kind(k), Kind::Elastic) {
                         continue;
                     }
                     let keep = if self.is_equality(k) {
-                        self.lam[i].abs() > 1e-12 * lmax
+                        scaled(i).abs() > 1e-12 * lmax
                     } else {
-                        self.lam[i] > 1e-12 * lmax
+                        scaled(i) > 1e-12 * lmax
                     };
                     if keep {
                         let id = self.id(k);
@@ -1267,7 +1336,7 @@ impl Workspace {
                 }
                 self.conflicting.sort_unstable();
                 self.x[n] = 0.0;
-                return Err(Status::Infeasible { violation: s });
+                return Err(Status::Infeasible { violation });
             }
             // p = -J2 J2' e_s
             self.p[..nd].fill(0.0);

@@ -1,7 +1,7 @@
 //! Regression tests for what the `qp_solve` fuzz target found (docs/reliability.md).
 
 use lumbar_qp::faer::{Col, Mat};
-use lumbar_qp::{ActiveSetSolver, Problem, Settings, Status};
+use lumbar_qp::{ActiveSetSolver, ConstraintId, Problem, Settings, Status};
 
 /// fuzz/seeds/qp_solve/breakdown-linear-1e300: min 0.15 x^2 - 1e300 x subject to 0.785 x >=
 /// -0.214. The optimum, 3.3e300, and the objective, -1.7e600, do not fit in f64: the solver
@@ -29,8 +29,14 @@ fn a_linear_term_of_1e300_is_a_numerical_breakdown_not_a_panic() {
 /// `x = 2` and `x <= 1`, is reported `infeasible`: the scale of the rows matters.)
 /// Original failure (fuzz target `qp_solve`): `Kkt { primal: 2.2093772139802785e110, dual:
 /// 0.0, complementarity: 0.0, stationarity: 0.0 }, x [70588.23531055274]`.
+///
+/// Root cause: phase 1 relaxed every row as `a'x + s >= b`, with the elastic variable's
+/// coefficient 1 whatever `|a|`. Next to a row of norm 3e105 that 1 is below the dependency
+/// tolerance, so the violated rows counted as dependent on the fixed variable, were skipped,
+/// and phase 1 drove `s` to 0 past them. Phase 1 now relaxes `a'x + |a| s >= b` (`s` is a
+/// distance in x-space), decides feasibility from fresh residuals, and names the conflict by
+/// the multipliers of the normalised rows.
 #[test]
-#[ignore = "open (issue 8 fuzzing): a fixed variable violating rows of norm 3e105 is reported optimal; see docs/reliability.md"]
 fn a_fixed_variable_violating_rows_of_norm_3e105_is_not_optimal() {
     let text = r#"{"n": 1, "hessian": [[2214430.0137740034]], "linear": [70588.23531055274],
         "inequalities": {"matrix": [[-3.1299510524099795e105], [-3.1299510524099795e105], [70588.23531055274]],
@@ -40,6 +46,11 @@ fn a_fixed_variable_violating_rows_of_norm_3e105_is_not_optimal() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     let status = s.solve(&p).unwrap();
     assert!(matches!(status, Status::Infeasible { .. }), "{status:?}");
+    // x = 70588 (fixed) and -3.1e105 x >= 70588 cannot hold together
+    assert_eq!(
+        s.conflicting(),
+        &[ConstraintId::Inequality(1), ConstraintId::Lower(0)]
+    );
 }
 
 /// fuzz/seeds/qp_solve/stationarity-1e-6-of-multipliers: a nearly singular G (L L' with
@@ -48,8 +59,16 @@ fn a_fixed_variable_violating_rows_of_norm_3e105_is_not_optimal() {
 /// Original failure (fuzz target `qp_solve`): `Kkt { primal: 0.0, dual: 0.0, complementarity:
 /// 0.0, stationarity: 0.1751776708810051 }, scale 85.07486081862163, multipliers up to
 /// 122235.98160052476`.
+///
+/// Root cause: not the conditioning of the answer but the crash's update. The unconstrained
+/// minimiser is at |x| = 2.4e17; adding the row moves x by `tau z` of the same size to a point
+/// of size 57, and `x + tau z` kept an absolute rounding error of 2.4e17 * 1e-16 (x came out
+/// as (0, 5.0, 57.16, -4.140625), on a grid of 1/64). The crash now recomputes the minimiser
+/// on the working set from scratch (and the residuals) when a move cancels more than three
+/// digits of x. Measured after the fix: stationarity 1.2e-8 (it was 0.175), complementarity
+/// 4.5e-9, primal and dual 0: an accurate answer, so the test asks for `Optimal` and the
+/// target's tolerance, not for a refusal.
 #[test]
-#[ignore = "open (issue 8 fuzzing): on a nearly singular G the reported optimum's stationarity residual is 2e-3 of |Gx|; see docs/reliability.md"]
 fn a_nearly_singular_hessian_gives_a_stationary_optimum() {
     let text = r#"{"n": 4, "hessian": [
         [0.00020034571410351747, -0.005307965126271456, -1.2984534627140072e-9, -0.009288794288985405],
@@ -71,8 +90,14 @@ fn a_nearly_singular_hessian_gives_a_stationary_optimum() {
 /// reported `Optimal` at x = 0 (with G = 1 it is reported `infeasible`).
 /// Original failure (fuzz target `qp_solve`): `Kkt { primal: 0.35294117655276375, dual: 0.0,
 /// complementarity: 1.588236121495525e-91, stationarity: 0.0 }, x [0.0]`.
+///
+/// Root cause: the same cancellation as in the nearly singular case. The unconstrained
+/// minimiser is x = -7.9e89; the crash adds the lower bound and moves by +7.9e89 to x = 0, and
+/// the rows' residuals, updated by `tau a'z` (2.8e89) instead of recomputed, lost their
+/// right-hand side 0.35 to rounding and read 0: the crash saw a feasible point and phase 2
+/// an optimum. With the recomputation the crash sees the violated row, phase 1 finds the
+/// least violation (0.32, at x = 0.68) and the outcome is `Infeasible`.
 #[test]
-#[ignore = "open (issue 8 fuzzing): with G = 4.5e-91 an infeasible problem is reported optimal; see docs/reliability.md"]
 fn an_infeasible_problem_with_a_hessian_of_4e_91_is_not_optimal() {
     let text = r#"{"n": 1, "hessian": [[4.4759381595361623e-91]], "linear": [0.35294117655276375],
         "inequalities": {"matrix": [[0.35294117655276375], [0.35294117655276375], [0.35294117655276375]],
@@ -82,4 +107,11 @@ fn an_infeasible_problem_with_a_hessian_of_4e_91_is_not_optimal() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     let status = s.solve(&p).unwrap();
     assert!(matches!(status, Status::Infeasible { .. }), "{status:?}");
+    // x >= 1 (the rows) and x <= 0.353 (the bound)
+    assert!(s.conflicting().contains(&ConstraintId::Upper(0)));
+    assert!(
+        s.conflicting()
+            .iter()
+            .any(|id| matches!(id, ConstraintId::Inequality(_)))
+    );
 }
