@@ -1,9 +1,11 @@
 //! Reading input files and writing result files (atomically: a temporary file in the same
-//! directory, then a rename, so a failed run never leaves a partly written result).
+//! directory, then a rename, so a failed or interrupted run never leaves a partly written
+//! result).
 
 use std::fs;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
 
 use lumbar_anatomy::Subject;
 
@@ -24,8 +26,47 @@ pub(crate) fn read_subject(path: &Path) -> Result<Subject, CliError> {
     })
 }
 
+/// The temporary files being written now: an interrupting signal removes them before the
+/// process exits (`remove_temporaries_on_signal`).
+static IN_PROGRESS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn in_progress() -> MutexGuard<'static, Vec<PathBuf>> {
+    // A writer that panicked leaves the list as it was: still the files to remove.
+    IN_PROGRESS.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The exit status after SIGINT, SIGTERM or SIGHUP (128 + SIGINT, the shell's convention).
+pub(crate) const INTERRUPTED: i32 = 130;
+
+/// On SIGINT, SIGTERM or SIGHUP: remove the temporary files being written, then exit with
+/// status [`INTERRUPTED`]. A result file is then either whole, under its name, or absent. The
+/// list stays locked until the process is gone, so no writer renames a file after the handler
+/// has looked. (SIGKILL cannot be caught: it may leave a hidden `.NAME.tmp-PID` file beside the
+/// results, never a partial file under a result's name.)
+pub(crate) fn remove_temporaries_on_signal() {
+    // Without a handler (one already set by an embedding program) signals keep their default
+    // action, which is still atomic for the result files.
+    let _ = ctrlc::set_handler(|| {
+        let files = in_progress();
+        for tmp in files.iter() {
+            let _ = fs::remove_file(tmp);
+        }
+        eprintln!("interrupted: no result file was left partly written");
+        std::process::exit(INTERRUPTED);
+    });
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    write_atomic_with(path, |f| f.write_all(bytes))
+}
+
+/// Writes what `fill` writes to `path` through a temporary file in the same directory, synced,
+/// then renamed: the file under `path` is the old one or the whole new one, never a part.
+pub(crate) fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut std::io::BufWriter<fs::File>) -> std::io::Result<()>,
+) -> Result<(), CliError> {
     let err = |source| CliError::Write {
         path: path.to_owned(),
         source,
@@ -42,15 +83,19 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
         file_name.to_string_lossy(),
         std::process::id()
     ));
+    // Listed before it exists: a signal from here on removes it (or finds nothing).
+    in_progress().push(tmp.clone());
     let result = (|| {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
+        let mut f = std::io::BufWriter::with_capacity(1 << 20, fs::File::create(&tmp)?);
+        fill(&mut f)?;
+        let f = f.into_inner().map_err(|e| e.into_error())?;
         f.sync_all()?;
         fs::rename(&tmp, path)
     })();
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }
+    in_progress().retain(|p| p != &tmp);
     result.map_err(err)
 }
 

@@ -499,6 +499,7 @@ fn main() -> ExitCode {
             };
         }
     };
+    io::remove_temporaries_on_signal();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

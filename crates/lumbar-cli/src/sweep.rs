@@ -3,7 +3,6 @@
 //! `lumbar check`. Parsing, running, writing and plotting only.
 
 use std::fmt::Write as _;
-use std::fs;
 use std::io::{IsTerminal, Write as _};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -368,35 +367,16 @@ pub(crate) fn run(args: &SweepArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Writes a head, the chunks and a tail through a temporary file in the same directory and a
-/// rename (as `io::write_atomic`, without holding the whole file in memory twice).
+/// Writes a head, the chunks and a tail atomically (`io::write_atomic_with`), without holding
+/// the whole file in memory twice.
 fn write_streamed(path: &Path, head: &str, chunks: &[Vec<u8>], tail: &str) -> Result<(), CliError> {
-    let err = |source| CliError::Write {
-        path: path.to_owned(),
-        source,
-    };
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.unwrap_or_default(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::io::BufWriter::with_capacity(1 << 20, fs::File::create(&tmp)?);
+    io::write_atomic_with(path, |f| {
         f.write_all(head.as_bytes())?;
         for c in chunks {
             f.write_all(c)?;
         }
-        f.write_all(tail.as_bytes())?;
-        let f = f.into_inner().map_err(|e| e.into_error())?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result.map_err(err)
+        f.write_all(tail.as_bytes())
+    })
 }
 
 /// The inputs, written at the head of points.json.
