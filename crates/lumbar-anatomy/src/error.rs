@@ -123,6 +123,20 @@ pub enum AnatomyError {
         /// What is wrong.
         problem: String,
     },
+    /// A midline-ligament strand's line passes through its own level's centre of rotation.
+    #[error(
+        "`{field}`: the strand's line passes {lever_arm_in:.3e} in from the centre of rotation of {level} in the erect stance; eqs. B.47-B.63 divide by this lever arm, which must be at least {minimum_in} in: move the strand's attachment points"
+    )]
+    LigamentLeverArm {
+        /// The strand's path in the file.
+        field: String,
+        /// Its own level.
+        level: &'static str,
+        /// The signed lever arm found, in inches.
+        lever_arm_in: f64,
+        /// The smallest |lever arm| accepted, in inches.
+        minimum_in: f64,
+    },
 }
 
 impl From<toml::de::Error> for AnatomyError {

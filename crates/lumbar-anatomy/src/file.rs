@@ -14,8 +14,8 @@ use crate::ids::{
     Body, Level, LevelSet, MuscleGroup, MuscleId, PerLevel, PointId, StrandId, crosses,
 };
 use crate::subject::{
-    AttachmentPoint, LevelGeometry, Ligament, LigamentStrand, LoadModel, Mass, ModelLimits, Muscle,
-    Strand, Subject,
+    AttachmentPoint, LevelGeometry, Ligament, LigamentStrand, LoadModel, MIN_LIGAMENT_LEVER_ARM_IN,
+    Mass, ModelLimits, Muscle, Strand, Subject,
 };
 
 /// The schema this version reads and writes.
@@ -426,6 +426,27 @@ impl SubjectFile {
         }
 
         let ligament = self.validate_ligament(&strand_ends)?;
+        // Strand k's tension comes from the moment at level k divided by its lever arm there
+        // (eqs. B.47-B.63): a line through that level's centre of rotation leaves nothing to
+        // divide by at the disc centre in the erect stance.
+        for (k, strand) in ligament.strands.iter().enumerate() {
+            let (a, b) = (
+                points[strand.from.index()].upright,
+                points[strand.to.index()].upright,
+            );
+            let Some(unit) = (b - a).normalized() else {
+                unreachable!("strand ends were checked distinct")
+            };
+            let lever_arm_in = (a - levels[Level::ALL[k]].center_of_rotation).cross(unit);
+            if !(lever_arm_in.abs() >= MIN_LIGAMENT_LEVER_ARM_IN) {
+                return Err(AnatomyError::LigamentLeverArm {
+                    field: format!("ligament `{}`.strand[{k}] `{}`", ligament.name, strand.name),
+                    level: Level::ALL[k].name(),
+                    lever_arm_in,
+                    minimum_in: MIN_LIGAMENT_LEVER_ARM_IN,
+                });
+            }
+        }
 
         Ok(Subject {
             name: self.name,

@@ -36,6 +36,6 @@ pub use ids::{
     Body, Level, LevelSet, MuscleGroup, MuscleId, PerGroup, PerLevel, PointId, StrandId, crosses,
 };
 pub use subject::{
-    AttachmentPoint, LevelGeometry, Ligament, LigamentStrand, LoadModel, Mass, ModelLimits, Muscle,
-    Strand, Subject, Summary,
+    AttachmentPoint, LevelGeometry, Ligament, LigamentStrand, LoadModel, MIN_LIGAMENT_LEVER_ARM_IN,
+    Mass, ModelLimits, Muscle, Strand, Subject, Summary,
 };

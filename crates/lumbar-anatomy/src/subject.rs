@@ -6,6 +6,14 @@ use crate::ids::{
     Body, Level, LevelSet, MuscleGroup, MuscleId, PerGroup, PerLevel, PointId, StrandId,
 };
 
+/// The smallest |lever arm| of a midline-ligament strand about the center of reaction of its
+/// own level, in inches. Eqs. B.47-B.63 divide by it; below 0.001 in (25 µm) one in·lb of
+/// moment would need more than 1000 lb of tension, which is no longer a model of a ligament.
+/// A subject file is refused when a strand's line passes this close to its own level's centre
+/// of rotation in the erect stance; the statics refuses any posture and center of reaction
+/// that bring it this close.
+pub const MIN_LIGAMENT_LEVER_ARM_IN: f64 = 1e-3;
+
 /// A subject's anatomy as the thesis models it (chapter 5, appendix B).
 ///
 /// Locations are in the upright reference frame of [`lumbar_geom`]: inches, +x posterior,

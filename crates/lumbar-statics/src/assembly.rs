@@ -9,10 +9,9 @@ use lumbar_geom::{COINCIDENT_IN, Point2, Pounds, Vec2};
 
 use crate::error::{StaticsError, finite};
 
-/// The smallest |lever arm| of a ligament strand about the center of reaction of its own level,
-/// in inches. Eqs. B.47-B.63 divide by it; below 0.001 in (25 µm) one in·lb of moment would
-/// need more than 1000 lb of tension, which is no longer a model of a ligament.
-pub const MIN_LIGAMENT_LEVER_ARM_IN: f64 = 1e-3;
+/// The smallest |lever arm| of a ligament strand about the center of reaction of its own level
+/// (defined with the subject, which checks it in the erect stance).
+pub use lumbar_anatomy::MIN_LIGAMENT_LEVER_ARM_IN;
 
 /// A posture as the statics layer needs it: every attachment point placed, the shear and
 /// compression directions of each level, and where the hand load hangs. Build it from a

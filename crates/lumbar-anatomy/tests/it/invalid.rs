@@ -18,6 +18,7 @@ fn variant(e: &AnatomyError) -> &'static str {
         AnatomyError::MuscleWithoutStrand { .. } => "MuscleWithoutStrand",
         AnatomyError::EmptyGroup { .. } => "EmptyGroup",
         AnatomyError::LigamentPattern { .. } => "LigamentPattern",
+        AnatomyError::LigamentLeverArm { .. } => "LigamentLeverArm",
         _ => "unknown",
     }
 }
