@@ -438,7 +438,7 @@ impl SubjectFile {
                 unreachable!("strand ends were checked distinct")
             };
             let lever_arm_in = (a - levels[Level::ALL[k]].center_of_rotation).cross(unit);
-            if !(lever_arm_in.abs() >= MIN_LIGAMENT_LEVER_ARM_IN) {
+            if lever_arm_in.abs() < MIN_LIGAMENT_LEVER_ARM_IN || !lever_arm_in.is_finite() {
                 return Err(AnatomyError::LigamentLeverArm {
                     field: format!("ligament `{}`.strand[{k}] `{}`", ligament.name, strand.name),
                     level: Level::ALL[k].name(),
