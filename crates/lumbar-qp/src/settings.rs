@@ -17,7 +17,9 @@ pub struct Settings {
     /// `-optimality_tolerance * max(1, |Gx + c|_inf) / |a_i|`. Default 1e-12.
     pub optimality_tolerance: f64,
     /// A constraint whose normal, in the metric of `G`, has a component of relative size below
-    /// this outside the span of the working set is linearly dependent on it and is not added.
+    /// this outside the span of the working set is linearly dependent on it and is not added
+    /// (to the starting working set, in the crash). A constraint that blocks a step is added
+    /// unless that part is at rounding level (1e-14): skipping it would let the step cross it.
     /// Default 1e-11.
     pub dependency_tolerance: f64,
 }

@@ -68,6 +68,9 @@ const CRASH_TINY: f64 = 1e-12;
 /// more than three digits of `x`: the point and the residuals updated along it are recomputed
 /// from scratch (rounding of `2e-16 * 1e3` stays below `CRASH_TINY`).
 const CANCELLATION: f64 = 1e3;
+/// A normal's part outside the span of the working set, relative to `|J'a|`, below this is
+/// rounding (about 50 ulps): the constraint is dependent whatever the dependency tolerance.
+const DEPENDENT_ROUNDING: f64 = 1e-14;
 /// Zero-length steps in a row before the anti-cycling (Bland) rule takes over.
 const DEGENERATE_RUN: usize = 3;
 /// Residuals are recomputed from scratch (not updated) every this many iterations.
@@ -560,6 +563,20 @@ impl Workspace {
         let head: f64 = self.dk[..self.t].iter().map(|v| v * v).sum();
         self.tail2 = tail;
         tail > tol * tol * (tail + head) && tail > 0.0
+    }
+
+    /// `independent` for a constraint that blocks a step (`a'p < 0` beyond rounding): one whose
+    /// part outside the span is below the dependency tolerance but above rounding is still
+    /// added. Skipping it would let the step cross it: with `G` badly scaled (pivots 1e-11 of
+    /// each other) the metric of `G` shrinks an independent row's part to 5e-12 of `|J'a|`, and
+    /// the step it blocked went on to violate it by 2e6.
+    fn blocking_independent(&mut self, tol: f64) -> bool {
+        if self.independent(tol) {
+            return true;
+        }
+        let tail = self.tail2;
+        let head: f64 = self.dk[..self.t].iter().map(|v| v * v).sum();
+        tail > DEPENDENT_ROUNDING * DEPENDENT_ROUNDING * (tail + head)
     }
 
     /// Adds constraint `k` with `dk = J'a_k` already computed and checked independent.
@@ -1355,7 +1372,7 @@ impl Workspace {
             let elastic = k == self.m - 1;
             if !elastic {
                 self.jt_normal(pb, k, true);
-                if !self.independent(dep) {
+                if !self.blocking_independent(dep) {
                     self.skip[k] = true;
                     continue;
                 }
@@ -1479,7 +1496,7 @@ impl Workspace {
             let blocked = k != NOT_IN && alpha_max < 1.0;
             if blocked {
                 self.jt_normal(pb, k, false);
-                if !self.independent(dep) {
+                if !self.blocking_independent(dep) {
                     self.skip[k] = true;
                     continue;
                 }

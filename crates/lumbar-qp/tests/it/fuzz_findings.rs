@@ -115,3 +115,40 @@ fn an_infeasible_problem_with_a_hessian_of_4e_91_is_not_optimal() {
             .any(|id| matches!(id, ConstraintId::Inequality(_)))
     );
 }
+
+/// fuzz/seeds/qp_solve/skipped-row-violated-hessian-scales-1e11 (found by the first run with
+/// the exclusions removed; the old target skipped it, G's pivots being 7e-12 of each other):
+/// G = diag(0.25, 3.6e10), x0 >= 12939 and the row -244 x0 - 4.7e-4 x1 >= -923065, which
+/// forces x1 <= -4.8e9. Reported `Optimal` at x = (12939, -2.8e-11), where the row is
+/// violated by 2.2e6.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 2235986.9013107726, dual: 0.0,
+/// complementarity: 4836362662.62221, stationarity: 1.1641532182693481e-10 }, x
+/// [12939.452665364115, -2.7774463489268397e-11]`.
+///
+/// Root cause: phase 2 stood on the bound at (12939, -4.8e9) and stepped towards x1 = 0; the
+/// row blocked the step at once, but in the metric of G (J = L^-T = diag(2, 5e-6)) its part
+/// outside the bound's span is 5e-12 of |J'a|, below the dependency tolerance (1e-11), so it
+/// was skipped as dependent and the step crossed it. A blocking constraint is now added unless
+/// its part is at rounding level (1e-14): the vertex is the optimum.
+#[test]
+fn a_blocking_row_that_looks_dependent_in_the_metric_of_g_is_not_crossed() {
+    let text = r#"{"n": 2, "hessian": [[0.24585501395438566, 0.0], [0.0, 36247096803.79645]],
+        "linear": [-531250.0007130438, -0.0004656612875245797],
+        "inequalities": {"matrix": [[-244.14109077497437, -0.0004656612875245797],
+                                    [89005.4181632611, -272600.68537322833],
+                                    [1e-300, -132792.1478696131]],
+                         "lower": [-923065.186442372, 935910.1811125457, -0.0004656612875245797]},
+        "bounds": {"lower": [12939.452665364115, null], "upper": [null, null]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let (x, k) = (s.x(), s.kkt());
+    // the row's scale at x: |a| |x| = 244 * 12939 + 4.7e-4 * 4.8e9 = 5.4e6
+    assert!(k.primal <= 1e-9 * 5.4e6 && k.dual == 0.0, "{k:?}, x {x:?}");
+    assert_eq!(x[0], 12939.452665364115);
+    assert!((x[1] + 4.8017453e9).abs() < 1e-6 * 4.8e9, "{x:?}");
+    assert_eq!(
+        s.working_set(),
+        &[ConstraintId::Lower(0), ConstraintId::Inequality(0)]
+    );
+}
