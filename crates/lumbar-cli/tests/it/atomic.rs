@@ -154,6 +154,16 @@ fn interrupt_while_writing(dir: &Path, signal: &str) -> Option<(std::process::Ou
     seen.map(|t| (out, t))
 }
 
+/// The big sweep run to its end, into a fresh directory named after `name`.
+fn clean_big_sweep(name: &str) -> PathBuf {
+    let good = fresh(name);
+    let mut args = BIG_SWEEP.to_vec();
+    args.extend(["--out", good.to_str().unwrap()]);
+    let out = lumbar(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    good
+}
+
 /// Every file in `dir` whose name is a result's is byte-identical to the clean run's.
 fn assert_whole(dir: &Path, good: &Path) {
     for name in entries(dir).iter().filter(|n| !n.starts_with('.')) {
@@ -183,11 +193,7 @@ fn interrupted(name: &str, signal: &str) -> (PathBuf, std::process::Output, Stri
 
 #[test]
 fn a_sweep_interrupted_while_writing_removes_its_temporary_files_and_leaves_no_partial_file() {
-    let good = fresh("signal-good");
-    let mut args = BIG_SWEEP.to_vec();
-    args.extend(["--out", good.to_str().unwrap()]);
-    let out = lumbar(&args);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    let good = clean_big_sweep("signal-good");
     for signal in ["INT", "TERM", "HUP"] {
         let (dir, out, tmp) = interrupted(&format!("sig{signal}"), signal);
         let stderr = text(&out.stderr);
@@ -208,11 +214,7 @@ fn a_sweep_interrupted_while_writing_removes_its_temporary_files_and_leaves_no_p
 
 #[test]
 fn a_sweep_killed_while_writing_leaves_no_partial_file_under_a_result_name() {
-    let good = fresh("kill-good");
-    let mut args = BIG_SWEEP.to_vec();
-    args.extend(["--out", good.to_str().unwrap()]);
-    let out = lumbar(&args);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    let good = clean_big_sweep("kill-good");
     let (dir, out, tmp) = interrupted("sigkill", "KILL");
     assert_eq!(out.status.code(), None, "killed by the signal");
     // SIGKILL cannot be caught: the file being written may stay behind as a hidden temporary
