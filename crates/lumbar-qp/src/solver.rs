@@ -157,6 +157,8 @@ struct Workspace {
     hh: Vec<f64>,
     /// `|d2|^2` of the last `independent` check
     tail2: f64,
+    /// a dependency test of this solve overflowed
+    overflow: bool,
     // kept between solves (see `run`)
     cache_g: Vec<f64>,
     cache_eq: Vec<f64>,
@@ -562,6 +564,12 @@ impl Workspace {
         let tail: f64 = self.dk[self.t..nd].iter().map(|v| v * v).sum();
         let head: f64 = self.dk[..self.t].iter().map(|v| v * v).sum();
         self.tail2 = tail;
+        if !(tail + head).is_finite() {
+            // |J'a|^2 overflows (rows beyond 1e154 in the metric of G): no decision taken
+            // from here on can be trusted, and `run` reports a breakdown.
+            self.overflow = true;
+            return false;
+        }
         tail > tol * tol * (tail + head) && tail > 0.0
     }
 
@@ -761,7 +769,32 @@ impl Workspace {
         }
     }
 
+    /// A solve (`run_inner`), reported as a breakdown if a dependency test overflowed: an
+    /// optimum or an infeasibility certificate decided on it would not be one.
     fn run(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> Status {
+        self.overflow = false;
+        let status = self.run_inner(pb, st, warm);
+        if self.overflow && matches!(status, Status::Optimal | Status::Infeasible { .. }) {
+            self.factor_ok = false;
+            self.x.fill(0.0);
+            self.objective = pb.constant;
+            self.kkt = Kkt::default();
+            self.working_set.clear();
+            self.conflicting.clear();
+            for v in [
+                &mut self.mult_eq,
+                &mut self.mult_ineq,
+                &mut self.mult_lo,
+                &mut self.mult_up,
+            ] {
+                v.fill(0.0);
+            }
+            return Status::NumericalBreakdown;
+        }
+        status
+    }
+
+    fn run_inner(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> Status {
         let (n, me, mi) = (pb.n(), pb.n_equalities(), pb.n_inequalities());
         // What can be kept from the last solve: L^-T if G is the same (compared entry by entry,
         // ~n^2 comparisons against ~n^3/2 flops of set-up), and the whole factorisation of the

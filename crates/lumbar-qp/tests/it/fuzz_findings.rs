@@ -152,3 +152,28 @@ fn a_blocking_row_that_looks_dependent_in_the_metric_of_g_is_not_crossed() {
         &[ConstraintId::Lower(0), ConstraintId::Inequality(0)]
     );
 }
+
+/// fuzz/seeds/qp_solve/breakdown-row-1e300-dependency-overflow (the second run with the
+/// exclusions removed): G = diag(0.27, 3.6e10), the rows 0.197 x0 >= 0 and -1e300 x0 +
+/// 214224 x1 >= -406993 (x0 <= 4e-295). Reported `Optimal` at the unconstrained minimiser
+/// x0 = 67.7, which violates the second row by 6.8e301.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 6.771576038023124e301, dual:
+/// 0.0, complementarity: 0.0, stationarity: 0.0 }, x [67.71576038023123,
+/// 1.2846857502682903e-14]`.
+///
+/// Root cause: the dependency test squares `J'a` (1.9e300 here), the square overflows, and
+/// `inf > 1e-22 * inf` read as "dependent": the crash could not add the row, phase 1 skipped
+/// it and drove its elastic variable to 0 past it. f64 cannot carry this row's geometry
+/// (|J'a|^2 = 3.8e600); the solver now reports `NumericalBreakdown` whenever a dependency test
+/// overflows, instead of an optimum decided on it.
+#[test]
+fn a_row_of_1e300_whose_dependency_test_overflows_is_a_breakdown_not_optimal() {
+    let text = r#"{"n": 2, "hessian": [[0.2656195956587883, 0.0], [0.0, 36247096803.81621]],
+        "linear": [-17.986632891924415, -0.0004656612875245797],
+        "inequalities": {"matrix": [[0.19697472462289722, 0.0], [0.0, 0.0], [-1e+300, 214224.65528092562]],
+                         "lower": [0.0, -868849.5349459581, -406993.6985182547]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
+    assert!(s.working_set().is_empty() && s.x().iter().all(|&v| v == 0.0));
+}
