@@ -5,7 +5,7 @@
 //! many times per posture — costs a 5 × 7 update, not a reassembly.
 
 use lumbar_anatomy::{Level, LevelSet, MuscleGroup, PerGroup, PerLevel, StrandId, Subject};
-use lumbar_geom::{COINCIDENT_IN, Point2, Pounds, Vec2};
+use lumbar_geom::{Angle, COINCIDENT_IN, Point2, Pounds, Vec2};
 
 use crate::error::{StaticsError, finite};
 
@@ -134,7 +134,15 @@ impl PostureTerms {
         }
         let at = |id: lumbar_anatomy::PointId| geometry.points[id.index()];
 
-        let mut strands: PerLevel<Vec<StrandTerm>> = PerLevel::default();
+        // Sized first: growing five vectors strand by strand cost a quarter of this function.
+        let mut counts = [0usize; 5];
+        for st in subject.strands() {
+            for level in st.levels.iter() {
+                counts[level.index()] += 1;
+            }
+        }
+        let mut strands: PerLevel<Vec<StrandTerm>> =
+            PerLevel::from_fn(|l| Vec::with_capacity(counts[l.index()]));
         let mut group_force = PerLevel([PerGroup([Vec2::ZERO; 7]); 5]);
         let mut group_moment = PerLevel([PerGroup([0.0; 7]); 5]);
         for (id, st) in subject.strands_with_ids() {
@@ -142,6 +150,8 @@ impl PostureTerms {
             let (from, to) = (at(st.from), at(st.to));
             let from_body = subject.point(st.from).body;
             let name = || format!("{}/{}", subject.muscle(st.muscle).name, st.name);
+            // B.33b: the fascia's line of action is rotated by epsilon (zero for the muscles).
+            let rotate = st.line_rotation != Angle::ZERO;
             for level in st.levels.iter() {
                 // The pull on the body above the joint: from its upper end towards the lower.
                 let (upper, lower) = if from_body.is_above(level) {
@@ -158,8 +168,12 @@ impl PostureTerms {
                         length_in: upper.distance(lower),
                     });
                 };
-                // B.33b: the fascia's line of action is rotated by epsilon.
-                let force_per_psi = unit.rotated(st.line_rotation) * st.area.0;
+                let line = if rotate {
+                    unit.rotated(st.line_rotation)
+                } else {
+                    unit
+                };
+                let force_per_psi = line * st.area.0;
                 let term = StrandTerm {
                     strand: id,
                     group,
