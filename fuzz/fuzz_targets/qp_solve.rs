@@ -101,26 +101,23 @@ fn max_abs(it: impl IntoIterator<Item = f64>) -> f64 {
     it.into_iter().fold(0.0, |a, v| a.max(v.abs()))
 }
 
-/// The smallest Cholesky pivot of G over its largest diagonal entry (0 if G is not positive
-/// definite): a cheap measure of how nearly singular G is.
-fn pivot_ratio(p: &Problem) -> f64 {
+/// A lower bound on `|x|_inf` at any feasible point: an equality `a'x = b`, or an inequality
+/// `a'x >= b` with `b > 0`, needs `|x|_inf >= |b| / |a|_1` (infinite for a zero row, which
+/// cannot hold; 0 when no row forces anything).
+fn forced_x(p: &Problem) -> f64 {
     let n = p.n();
-    let g = p.hessian();
-    let mut l = vec![vec![0.0; n]; n];
-    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
-    for j in 0..n {
-        hi = hi.max(g[(j, j)].abs());
-        let d = g[(j, j)] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
-        if !(d > 0.0) {
-            return 0.0;
-        }
-        lo = lo.min(d);
-        l[j][j] = d.sqrt();
-        for i in j + 1..n {
-            l[i][j] = (g[(i, j)] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / l[j][j];
-        }
-    }
-    lo / hi
+    let ae = p.equality_matrix();
+    let ai = p.inequality_matrix();
+    let row_l1 = |a: lumbar_qp::faer::MatRef<'_, f64>, i: usize| {
+        (0..n).map(|j| a[(i, j)].abs()).sum::<f64>()
+    };
+    let eq = (0..p.n_equalities())
+        .filter(|&i| p.equality_rhs()[i] != 0.0)
+        .map(|i| p.equality_rhs()[i].abs() / row_l1(ae, i));
+    let ineq = (0..p.n_inequalities())
+        .filter(|&i| p.inequality_lower()[i] > 0.0)
+        .map(|i| p.inequality_lower()[i] / row_l1(ai, i));
+    eq.chain(ineq).fold(0.0, f64::max)
 }
 
 /// The largest magnitude in the problem's data.
@@ -158,13 +155,6 @@ fuzz_target!(|data: &[u8]| {
     };
     match status {
         Status::Infeasible { .. } | Status::NotPositiveDefinite { .. } => {}
-        // Known and open (lumbar-qp fuzz_findings.rs, ignored): with rows of norm 1e105 an
-        // infeasible problem can be reported optimal. Above 1e100 the target asks only for no
-        // panic, so that a run goes on to find something else.
-        Status::Optimal if data_max(&p) >= 1e100 => {}
-        // Known and open too (finding 5): a nearly singular G, pivots down to 1e-10 of the
-        // diagonal, leaves a stationarity residual of 2e-3. Checked only above 1e-8.
-        Status::Optimal if pivot_ratio(&p) < 1e-8 => {}
         Status::Optimal => {
             let n = p.n();
             let x: Vec<f64> = (0..n).map(|i| solver.x()[i]).collect();
@@ -219,8 +209,10 @@ fuzz_target!(|data: &[u8]| {
             );
         }
         // Rounding to a non-finite number is the honest answer when the data are so large
-        // that the optimum or the objective overflows f64 (found by this target: c = -1e300).
-        Status::NumericalBreakdown if data_max(&p) >= 1e150 => {}
+        // that the optimum or the objective overflows f64 (found by this target: c = -1e300),
+        // or when the rows force x that far (found by this target: 9.5e-130 (x0 + x1 + x2) =
+        // -2.9e76, so |x| >= 1e205 and x'Gx ~ 1e410).
+        Status::NumericalBreakdown if data_max(&p).max(forced_x(&p)) >= 1e150 => {}
         other => panic!(
             "the solver answered {other:?} on {}",
             lumbar_qp::file::problem_to_json(&p).unwrap_or_default()

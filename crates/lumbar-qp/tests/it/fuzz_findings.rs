@@ -177,3 +177,27 @@ fn a_row_of_1e300_whose_dependency_test_overflows_is_a_breakdown_not_optimal() {
     assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
     assert!(s.working_set().is_empty() && s.x().iter().all(|&v| v == 0.0));
 }
+
+/// fuzz/seeds/qp_solve/breakdown-equality-forcing-x-1e205: the equality 9.5e-130 (x0 + x1 +
+/// x2) = -2.9e76 forces |x| >= 1e205, so the objective at any feasible point is about 1e410
+/// and does not fit in f64: a numerical breakdown is the honest answer. A harness error, as in
+/// finding 1 (original message: `the solver answered NumericalBreakdown`): the target accepted
+/// a breakdown only when the data themselves reached 1e150, and now also when the rows force
+/// x beyond 1e150 (`|b| / |a|_1` of an equality, or of an inequality with b > 0).
+#[test]
+fn an_equality_forcing_x_beyond_1e205_is_a_numerical_breakdown() {
+    let text = r#"{"n": 4, "hessian": [
+        [0.5182007498221286, 0.14173010422284216, 1.753077790904404e-10, 1.753077790904404e-10],
+        [0.14173010422284216, 1.0807007503459976, -1.739381867156247e-10, -1.739381867156247e-10],
+        [1.753077790904404e-10, -1.739381867156247e-10, 0.3764706455992864, 6.505213040971478e-19],
+        [1.753077790904404e-10, -1.739381867156247e-10, 6.505213040971478e-19, 0.7198649285786143]],
+        "linear": [-0.3764705887886093, 0.2903995287094263, 9.532824124368238e-130, 9.532824124368238e-130],
+        "equalities": {"matrix": [[9.532824124368238e-130, 9.532824124368238e-130, 9.532824124368238e-130, 0.0]],
+                       "rhs": [-2.8777739825016108e+76]},
+        "inequalities": {"matrix": [[2.4772714835020115e-05, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0],
+                                    [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]],
+                         "lower": [0.0, 0.0, 0.0, 0.0]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
+}
