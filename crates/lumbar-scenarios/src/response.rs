@@ -6,7 +6,7 @@
 use lumbar_anatomy::{Level, MuscleGroup, PerGroup, PerLevel, Subject};
 use lumbar_geom::{Angle, Point2, Pounds};
 use lumbar_kinematics::{Posture, flex};
-use lumbar_qp::faer::{Col, Mat};
+use lumbar_qp::faer::{ColRef, MatRef};
 use lumbar_qp::{ActiveSetSolver, ConstraintId, Problem, Settings, Status};
 use lumbar_statics::{
     Constraint, ConstraintKind, Evaluation, PlacedSpine, PostureTerms, SystemMatrices, Weights,
@@ -177,21 +177,30 @@ impl Responder {
     ) -> Result<(Problem, Vec<Constraint>), ScenarioError> {
         let objective = system.objective(weights);
         let rows = system.constraints(t_lim)?;
-        let tension_rows: Vec<&Constraint> = rows
+        // The tension rows (5, or 10 with T_LIM) gathered row-major on the stack: the QP
+        // reads views of them, so nothing is allocated here but the problem itself.
+        let mut matrix = [0.0; 10 * 7];
+        let mut lower = [0.0; 10];
+        let mut m = 0;
+        for c in rows
             .iter()
             .filter(|c| !matches!(c.kind, ConstraintKind::ActivityNonNegative { .. }))
-            .collect();
-        let hessian = Mat::from_fn(7, 7, |i, j| objective.hessian[i][j]);
-        let linear = Col::from_fn(7, |i| objective.linear[i]);
-        let matrix = Mat::from_fn(tension_rows.len(), 7, |r, j| tension_rows[r].row[j]);
-        let lower = Col::from_fn(tension_rows.len(), |r| tension_rows[r].lower);
+        {
+            matrix[7 * m..7 * m + 7].copy_from_slice(&c.row);
+            lower[m] = c.lower;
+            m += 1;
+        }
+        let hessian = MatRef::from_row_major_slice(objective.hessian.as_flattened(), 7, 7);
+        let linear = ColRef::from_slice(&objective.linear);
+        let matrix = MatRef::from_row_major_slice(&matrix[..7 * m], m, 7);
+        let lower = ColRef::from_slice(&lower[..m]);
         let solver_error = |e: lumbar_qp::QpError| ScenarioError::Solver {
             reason: e.to_string(),
         };
-        let problem = Problem::new(hessian.as_ref(), linear.as_ref())
+        let problem = Problem::new(hessian, linear)
             .and_then(|p| p.with_constant(objective.constant))
             .and_then(|p| p.with_bounds(&[0.0; 7], &[f64::INFINITY; 7]))
-            .and_then(|p| p.with_inequalities(matrix.as_ref(), lower.as_ref()))
+            .and_then(|p| p.with_inequalities(matrix, lower))
             .map_err(solver_error)?;
         Ok((problem, rows))
     }
