@@ -93,6 +93,11 @@
 //!    test, multipliers, release of the most negative one, until every multiplier of an
 //!    inequality is non-negative.
 //! 6. The Kuhn-Tucker residuals of the result, from scratch.
+//! 7. Verification: if the optimum violates a constraint beyond the feasibility tolerance
+//!    (plus the rounding of `a'x`), steps 2-6 run once more from its working set, and a second
+//!    failure is a [`Status::NumericalBreakdown`]. Only badly scaled problems get here (iterates
+//!    of size 1e283 on the way to an optimum of size 1e5 lose it to cancellation); the check
+//!    costs one comparison when the largest violation is within the tolerance.
 
 //! ## What appendix D leaves out
 //!

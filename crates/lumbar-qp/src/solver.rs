@@ -46,8 +46,9 @@ pub enum Status {
         /// The phase the solver was in (in phase 1 the iterate is not feasible).
         phase: Phase,
     },
-    /// Rounding produced a non-finite number (a hopelessly ill-conditioned problem); no
-    /// iterate is reported.
+    /// Rounding produced a non-finite number, or an optimum that still violated a constraint
+    /// beyond the feasibility tolerance after a restart from its working set (a hopelessly
+    /// ill-conditioned or badly scaled problem); no iterate is reported.
     NumericalBreakdown,
 }
 
@@ -178,6 +179,8 @@ struct Workspace {
     mult_up: Vec<f64>,
     working_set: Vec<ConstraintId>,
     conflicting: Vec<ConstraintId>,
+    /// the working set a verification restart starts from
+    restart: Vec<ConstraintId>,
 }
 
 /// The internal kinds of constraint, by internal index.
@@ -434,6 +437,9 @@ impl Workspace {
         }
         if self.conflicting.capacity() < n1 + me {
             self.conflicting = Vec::with_capacity(n1 + me);
+        }
+        if self.restart.capacity() < n1 {
+            self.restart = Vec::with_capacity(n1);
         }
     }
 
@@ -769,11 +775,37 @@ impl Workspace {
         }
     }
 
-    /// A solve (`run_inner`), reported as a breakdown if a dependency test overflowed: an
-    /// optimum or an infeasibility certificate decided on it would not be one.
+    /// A solve (`run_inner`), with its optimum verified: if the final point violates a
+    /// constraint beyond the feasibility tolerance (from fresh residuals; rounding of `a'x`
+    /// allowed for), the solve restarts once from the final working set, whose minimiser is
+    /// computed from scratch, and a second failure is a breakdown. Iterates of size 1e283 on
+    /// the way to an optimum of size 1e5 (a linear term of 1e300) lose the optimum to
+    /// cancellation; the restart starts near it. Reported as a breakdown too if a dependency
+    /// test overflowed: an optimum or an infeasibility certificate decided on it would not be
+    /// one.
     fn run(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> Status {
         self.overflow = false;
-        let status = self.run_inner(pb, st, warm);
+        let mut status = self.run_inner(pb, st, warm);
+        // `primal` is the largest absolute violation: at most the tolerance passes at once
+        // (the common case), anything above is checked row by row against its own scale.
+        if status == Status::Optimal
+            && self.kkt.primal > st.feasibility_tolerance
+            && !self.verified_feasible(pb, st)
+        {
+            let iterations = self.iterations;
+            let mut restart = std::mem::take(&mut self.restart);
+            restart.clear();
+            restart.extend_from_slice(&self.working_set);
+            status = self.run_inner(pb, st, &restart);
+            self.restart = restart;
+            self.iterations += iterations;
+            if status == Status::Optimal
+                && self.kkt.primal > st.feasibility_tolerance
+                && !self.verified_feasible(pb, st)
+            {
+                self.overflow = true; // reported as a breakdown below
+            }
+        }
         if self.overflow && matches!(status, Status::Optimal | Status::Infeasible { .. }) {
             self.factor_ok = false;
             self.x.fill(0.0);
@@ -792,6 +824,22 @@ impl Workspace {
             return Status::NumericalBreakdown;
         }
         status
+    }
+
+    /// Whether the current `x` (residuals fresh, as `finish` leaves them) satisfies every
+    /// constraint to `feasibility_tolerance * (1 + |b| + |a| |x|_inf)`: the tolerance of the
+    /// settings plus the rounding of `a'x`.
+    fn verified_feasible(&self, pb: &Problem, st: &Settings) -> bool {
+        let (n, me, mi) = (self.n, self.me, self.mi);
+        let ftol = st.feasibility_tolerance;
+        let xs = norm_inf(&self.x[..n]);
+        let eq_ok = (0..me)
+            .all(|k| self.res[k].abs() <= ftol * (1.0 + pb.eq_rhs[k].abs() + xs * self.anorm[k]));
+        let fixed_ok = self
+            .fix_idx
+            .iter()
+            .all(|&j| self.res[me + mi + j].abs() <= ftol * (1.0 + pb.lower[j].abs() + xs));
+        eq_ok && fixed_ok && self.most_violated(pb, ftol, xs).1 == NOT_IN
     }
 
     fn run_inner(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> Status {

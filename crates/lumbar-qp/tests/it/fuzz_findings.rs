@@ -201,3 +201,39 @@ fn an_equality_forcing_x_beyond_1e205_is_a_numerical_breakdown() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
 }
+
+/// fuzz/seeds/qp_solve/optimal-but-infeasible-linear-1e300-cancelled: c0 = -1e300 pushes x0
+/// up against x0 <= -272600; G = diag(0.27, 3.6e10) and three moderate rows. Reported
+/// `Optimal` at x = (0, 0), violating the bound by 2.7e5.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 272600.68537322833, dual: 0.0,
+/// complementarity: 2.7260068537322833e305, stationarity: 531250.0007130438 }, x [0.0, 0.0]`.
+///
+/// Root cause: the iterates pass through |x| = 1e283 (the minimiser on a row, pushed along
+/// it by c0) on the way to an optimum of size 3e5, and each move back cancels: x0 = 6e276
+/// moved by -6e276 lands on 0, not on -272600, and phase 2 goes on from there. No single
+/// update is wrong by more than rounding; the sum is. The solver now verifies an optimum from
+/// fresh residuals and, if it violates a constraint beyond the feasibility tolerance (plus
+/// the rounding of `a'x`), restarts once from the final working set, whose minimiser is
+/// computed from scratch (a second failure would be a breakdown). The restart ends on the
+/// bound. (The multiplier of the bound is 1e300; next to it the objective cannot see x1 to
+/// better than its rounding, so x1 may end on the row x1 <= 2.98e-4 instead of at 1.5e-5: a
+/// difference of 1.5e3 in an objective of 2.7e305.)
+#[test]
+fn a_linear_term_of_1e300_does_not_lose_the_optimum_to_cancellation() {
+    let text = r#"{"n": 2, "hessian": [[0.2654059726118138, 0.0], [0.0, 36247096803.815994]],
+        "linear": [-1e+300, -531250.0007130438],
+        "inequalities": {"matrix": [[-0.0004656612875245797, -0.0004656612875245797],
+                                    [-978.5890583780543, -0.0004656612875245797],
+                                    [-0.0004656612875245797, -425505.6387863614]],
+                         "lower": [-0.0004656612875245797, -304687.50060754246, 0.0]},
+        "bounds": {"lower": [null, null], "upper": [-272600.68537322833, 1e+300]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let (x, k) = (s.x(), s.kkt());
+    assert_eq!(x[0], -272600.68537322833, "{x:?}");
+    assert!(x[1] >= 0.0 && x[1] <= 2.9833e-4, "{x:?}");
+    // the largest row's scale at x: |a| |x| = 425505 * 272600 = 1.2e11
+    assert!(k.primal <= 1e-9 * 1.2e11 && k.dual == 0.0, "{k:?}");
+    assert!(s.working_set().contains(&ConstraintId::Upper(0)));
+}
