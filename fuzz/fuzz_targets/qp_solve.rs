@@ -120,6 +120,29 @@ fn forced_x(p: &Problem) -> f64 {
     eq.chain(ineq).fold(0.0, f64::max)
 }
 
+/// A lower bound on the objective at any feasible point, from `forced_x` and Gershgorin's
+/// lower bound on G's smallest eigenvalue: `1/2 l |x|^2 - |c|_1 |x|_inf` (0 if it says nothing).
+fn objective_floor(p: &Problem) -> f64 {
+    let n = p.n();
+    let g = p.hessian();
+    let gersh = (0..n)
+        .map(|i| {
+            g[(i, i)]
+                - (0..n)
+                    .filter(|&j| j != i)
+                    .map(|j| g[(i, j)].abs())
+                    .sum::<f64>()
+        })
+        .fold(f64::INFINITY, f64::min);
+    let fx = forced_x(p);
+    let c1: f64 = (0..n).map(|i| p.linear()[i].abs()).sum();
+    if gersh > 0.0 && fx.is_finite() {
+        0.5 * gersh * fx * fx - c1 * fx
+    } else {
+        0.0
+    }
+}
+
 /// The largest magnitude in the problem's data.
 fn data_max(p: &Problem) -> f64 {
     let n = p.n();
@@ -212,7 +235,10 @@ fuzz_target!(|data: &[u8]| {
         // that the optimum or the objective overflows f64 (found by this target: c = -1e300),
         // or when the rows force x that far (found by this target: 9.5e-130 (x0 + x1 + x2) =
         // -2.9e76, so |x| >= 1e205 and x'Gx ~ 1e410).
-        Status::NumericalBreakdown if data_max(&p).max(forced_x(&p)) >= 1e150 => {}
+        // So is a breakdown when the objective at any feasible point overflows (found by this
+        // target: G = 1.2e103 I and a row forcing |x| >= 3.9e103).
+        Status::NumericalBreakdown
+            if data_max(&p).max(forced_x(&p)) >= 1e150 || objective_floor(&p) >= 1e300 => {}
         other => panic!(
             "the solver answered {other:?} on {}",
             lumbar_qp::file::problem_to_json(&p).unwrap_or_default()

@@ -237,3 +237,17 @@ fn a_linear_term_of_1e300_does_not_lose_the_optimum_to_cancellation() {
     assert!(k.primal <= 1e-9 * 1.2e11 && k.dual == 0.0, "{k:?}");
     assert!(s.working_set().contains(&ConstraintId::Upper(0)));
 }
+
+/// fuzz/seeds/qp_solve/breakdown-objective-1e310: G = 1.2e103 I (nearly) and a row forcing
+/// x1 >= 3.9e103, so the objective at any feasible point is at least 9e309 and does not fit
+/// in f64: a numerical breakdown is the honest answer. A harness error (original message:
+/// `the solver answered NumericalBreakdown`): the target now also accepts a breakdown when a
+/// lower bound on the objective (Gershgorin's bound on G's smallest eigenvalue and the |x| the
+/// rows force) reaches 1e300.
+#[test]
+fn a_hessian_of_1e103_and_a_row_forcing_x_to_4e103_is_a_numerical_breakdown() {
+    let text = r#"{"n": 4, "hessian": [[1.2318596074304991e+103, 0.04761452245812022, 0.04761245698186288, 0.04761245698186288], [0.04761452245812022, 1.2318596074304991e+103, 0.2834737169619099, 0.28346635684011257], [0.04761245698186288, 0.2834737169619099, 1.2318596074304991e+103, 0.17421056328859252], [0.04761245698186288, 0.28346635684011257, 0.17421056328859252, 1.2318596074304991e+103]], "linear": [9.532824124387996e-130, 9.533998158311132e-130, 1.2904582893884505e+33, -0.3764858475776789], "inequalities": {"matrix": [[-0.3764705887886093, -0.3764901391121047, -0.3764705887886093, -0.3764705887886093], [-0.007790230683884691, 0.2968749996725819, 2.786639674005234e-127, 9.532824124368238e-130], [-2.8174656027045503e+76, 0.29021642324059105, -2.8777730624723683e+76, -0.3764705887886093], [0.29022216763823394, 6.7286706e-317, 0.0, 0.0]], "lower": [-0.3764705887886093, 1.1945305313864819e+103, -0.42855702127728473, 0.0]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
+}
