@@ -53,7 +53,7 @@ CASES = [
     ("empty-group", "EmptyGroup: muscle group `psoas` (Table 5.1, group 5) has no strand", "no psoas", lambda t: t[:t.index("[[muscle]]\nname = \"psoas\"")] + t[t.index("[[muscle]]\nname = \"rectus\""):]),
     ("ligament-four-strands", "LigamentPattern: found 4 strands", "a midline ligament of four strands", lambda t: t[:t.index("[[ligament.strand]]\nname = \"ML5\"")]),
     ("ligament-not-at-own-level", "LigamentPattern: strand 2 does not act at its own level L2/L3", "strand 2 acting at level 3 only", lambda t: once(t, 'to = "L3_tip"\nlevels = ["L2/L3"]', 'to = "sacrum"\nlevels = ["L3/L4"]')),
-    ("ligament-through-centre", "LigamentLeverArm: `ligament `midline`.strand[0] `ML1``: the strand's line passes", "strand 1's line through the L1/L2 centre of rotation (its lever arm is 0)", lambda t: once(t, "x_in = 2.47\ny_in = 4.48", "x_in = -1.33\ny_in = 6.89")),
+    ("ligament-through-centre", "LigamentLeverArm: `ligament `midline`.strand[0] `ML1``: the strand's line passes 5.000e-4 in from the centre of rotation of L1/L2", "strand 1's line 0.0005 in from the L1/L2 centre of rotation", lambda t: once(once(t, "x_in = 2.47\ny_in = 4.48", "x_in = 2.47\ny_in = 5.0905"), "x_in = 1.99\ny_in = 3.29", "x_in = 1.99\ny_in = 5.0905")),
     ("ligament-above-own-level", "LigamentPattern: strand 4 acts at L3/L4, above its own level L4/L5", "strand 4 acting above its level", lambda t: once(t, 'from = "L4_tip"\nto = "sacrum"\nlevels = ["L4/L5", "L5/S1"]', 'from = "L3_tip"\nto = "sacrum"\nlevels = ["L3/L4", "L4/L5", "L5/S1"]')),
 ]
 
