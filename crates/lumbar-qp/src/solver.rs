@@ -52,6 +52,20 @@ pub enum Status {
     NumericalBreakdown,
 }
 
+/// The power of 4 that brings the largest diagonal entry of `G` (`n x n`, row-major) near 1,
+/// or 1 if it is within [2^-40, 2^40] (the common case: nothing is scaled) or not positive
+/// and finite (the Cholesky factorisation reports it). A power of 4 scales `L` and `J` by a
+/// power of 2, so every product of the solve is scaled exactly.
+fn objective_scale(g: &[f64], n: usize) -> f64 {
+    let dmax = (0..n).map(|i| g[i * n + i]).fold(0.0_f64, f64::max);
+    if !(dmax.is_finite() && dmax > 0.0) || (2f64.powi(-40)..=2f64.powi(40)).contains(&dmax) {
+        return 1.0;
+    }
+    // s = 4^k with s dmax in [1, 4), k clamped so that s stays a normal number
+    let k = (-dmax.log2() / 2.0).floor().clamp(-511.0, 511.0) as i32;
+    2f64.powi(2 * k)
+}
+
 /// A pivot of `G`'s Cholesky factor below this times the largest diagonal entry means `G` is
 /// not (numerically) positive definite: its condition number would exceed 1e14.
 const PIVOT_TINY: f64 = 1e-14;
@@ -160,6 +174,11 @@ struct Workspace {
     tail2: f64,
     /// a dependency test of this solve overflowed
     overflow: bool,
+    /// The objective's scale `s`, a power of 4: the solver factorises `sG` and works with
+    /// `s (Gx + c)`, so that `J = (sL)^-T` stays far from overflow whatever the scale of G
+    /// (1 unless G's largest diagonal entry is outside [2^-40, 2^40]). x is unchanged, the
+    /// multipliers come out times `s`.
+    obj_scale: f64,
     // kept between solves (see `run`)
     cache_g: Vec<f64>,
     cache_eq: Vec<f64>,
@@ -209,7 +228,10 @@ impl ActiveSetSolver {
         settings.validate()?;
         Ok(Self {
             settings,
-            ws: Workspace::default(),
+            ws: Workspace {
+                obj_scale: 1.0,
+                ..Workspace::default()
+            },
         })
     }
 
@@ -749,6 +771,10 @@ impl Workspace {
         for i in 0..n {
             self.g[i] = dot(&pb.hessian[i * n..i * n + n], &self.x[..n]) + pb.linear[i];
         }
+        if self.obj_scale != 1.0 {
+            let s = self.obj_scale;
+            self.g[..n].iter_mut().for_each(|v| *v *= s);
+        }
     }
 
     /// Residuals `a_k'x - b_k` of every existing constraint, from scratch (by family: rows
@@ -916,10 +942,20 @@ impl Workspace {
         // Thesis figure D.1, step 1: is G positive definite?
         if !same_g {
             self.chol_ok = false;
-            let res = if n <= 8 {
-                kernels::cholesky_inverse_small(&pb.hessian, &mut self.linv_t, n, PIVOT_TINY)
-            } else {
+            self.obj_scale = objective_scale(&pb.hessian, n);
+            let scaled = self.obj_scale != 1.0;
+            if scaled || n > 8 {
                 self.chol[..n * n].copy_from_slice(&pb.hessian);
+                if scaled {
+                    self.chol[..n * n]
+                        .iter_mut()
+                        .for_each(|v| *v *= self.obj_scale);
+                }
+            }
+            let res = if n <= 8 {
+                let g = if scaled { &self.chol } else { &pb.hessian };
+                kernels::cholesky_inverse_small(g, &mut self.linv_t, n, PIVOT_TINY)
+            } else {
                 let Some(mem) = self.mem.as_mut() else {
                     return Status::NumericalBreakdown;
                 };
@@ -934,7 +970,7 @@ impl Workspace {
             if let Err(e) = res {
                 return Status::NotPositiveDefinite {
                     pivot: e.pivot,
-                    value: e.value,
+                    value: e.value / self.obj_scale,
                 };
             }
             resize(&mut self.cache_g, n * n, 0.0);
@@ -1222,6 +1258,10 @@ impl Workspace {
     fn eqp_point(&mut self, pb: &Problem) {
         let (n, t, ld) = (self.n, self.t, self.ld);
         self.g[..n].copy_from_slice(&pb.linear);
+        if self.obj_scale != 1.0 {
+            let s = self.obj_scale;
+            self.g[..n].iter_mut().for_each(|v| *v *= s);
+        }
         self.jt_vec(true);
         self.x[..n].fill(0.0);
         for c in t..n {
@@ -1607,17 +1647,23 @@ impl Workspace {
         if !self.lam_current {
             self.gradient(pb);
         }
+        let with_multipliers = with_multipliers && self.ld == n;
+        if with_multipliers && !self.lam_current {
+            self.jt_vec(true);
+            self.multipliers_from_d();
+        }
+        // back to the problem's units: g = Gx + c, multipliers over s (exact: s is a power of 2)
+        let inv = 1.0 / self.obj_scale;
+        if self.obj_scale != 1.0 {
+            self.g[..n].iter_mut().for_each(|v| *v *= inv);
+        }
         self.objective = 0.5 * dot(&self.x[..n], &self.g[..n])
             + 0.5 * dot(&self.x[..n], &pb.linear)
             + pb.constant;
-        if with_multipliers && self.ld == n {
-            if !self.lam_current {
-                self.jt_vec(true);
-                self.multipliers_from_d();
-            }
+        if with_multipliers {
             for i in 0..self.t {
                 let k = self.w[i];
-                let l = self.lam[i];
+                let l = self.lam[i] * inv;
                 match self.kind(k) {
                     Kind::Eq(e) => self.mult_eq[e] = l,
                     Kind::Ineq(e) => self.mult_ineq[e] = l,

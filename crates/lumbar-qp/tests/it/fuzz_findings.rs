@@ -251,3 +251,25 @@ fn a_hessian_of_1e103_and_a_row_forcing_x_to_4e103_is_a_numerical_breakdown() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
 }
+
+/// fuzz/seeds/qp_solve/breakdown-hessian-5e-324: G = 5e-324 I (the smallest subnormal), c = 0
+/// and the equality 8.7e-5 x1 = 0: the optimum is x = 0. Reported `NumericalBreakdown` (by
+/// the overflow check of finding 8): `J = L^-T = 4.5e161 I`, so `|J'a|^2` overflows.
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// Root cause: the scale of G itself. min 1/2 x'Gx + c'x has the same solution as
+/// min 1/2 x'(sG)x + (sc)'x for any s > 0; the solver now factorises sG with s a power of 4
+/// that brings G's largest diagonal entry near 1 (only when it is outside [2^-40, 2^40]), so
+/// `J` is of order 1 (here 6.7e7: s is clamped at 2^1022), and divides the multipliers by s.
+/// A power of 4 scales every product exactly, so x is what the unscaled solve would compute
+/// wherever that does not overflow.
+#[test]
+fn a_hessian_of_5e_324_is_solved_not_a_breakdown() {
+    let text = r#"{"n": 2, "hessian": [[5e-324, 0.0], [0.0, 5e-324]], "linear": [-0.0, -0.0], "equalities": {"matrix": [[-0.0, 8.70786607670964e-05]], "rhs": [0.0]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(s.x().iter().all(|&v| v == 0.0), "{:?}", s.x());
+    let k = s.kkt();
+    assert!(k.primal == 0.0 && k.stationarity == 0.0, "{k:?}");
+}
