@@ -3,7 +3,9 @@
 //! reference subject. Peers side by side: the rows one after another on one thread with the
 //! neighbour start, the same with the full protocol at every point, and `sweep::run` (rows in
 //! parallel on rayon's global pool, one thread per core). The fixed-centers grid (one QP per
-//! point) is the floor.
+//! point) is the floor. With one ALPHA_0 for every load (29 deg), `sweep::run` flexes each
+//! angle once and shares the posture among the rows: measured on one thread beside the rows
+//! run one by one, which flex every point.
 #![allow(clippy::unwrap_used)]
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -15,10 +17,14 @@ use lumbar_scenarios::sweep::{self, Alpha0, Axis, Start, SweepSpec};
 use lumbar_statics::Weights;
 
 fn spec(reaction: Reaction, start: Start) -> SweepSpec {
+    spec_with(reaction, start, Alpha0::from_table_8_1())
+}
+
+fn spec_with(reaction: Reaction, start: Start, alpha0: Alpha0) -> SweepSpec {
     SweepSpec {
         loads_lb: Axis::new(0.0, 400.0, 20.0).unwrap(),
         angles_deg: Axis::new(0.0, 70.0, 0.5).unwrap(),
-        alpha0: Alpha0::from_table_8_1(),
+        alpha0,
         weights: Weights::new([0.0555, 0.0555, 0.0625, 1.0, 1.0]).unwrap(),
         t_lim: None,
         reaction,
@@ -56,10 +62,11 @@ fn benches(c: &mut Criterion) {
         ),
         (
             "fixed_centers_sequential",
-            spec(fixed, Start::Neighbour),
+            spec(fixed.clone(), Start::Neighbour),
             false,
         ),
     ];
+    let one_alpha0 = spec_with(fixed, Start::Neighbour, Alpha0::FixedDeg(29.0));
     for (name, spec, parallel) in &cases {
         spec.validate(&subject).unwrap();
         let points = spec.loads_lb.len() * spec.angles_deg.len();
@@ -72,6 +79,25 @@ fn benches(c: &mut Criterion) {
             }
         });
     }
+    let points = one_alpha0.loads_lb.len() * one_alpha0.angles_deg.len();
+    group.throughput(criterion::Throughput::Elements(points as u64));
+    group.bench_function("fixed_centers_one_alpha0_rows_sequential", |b| {
+        b.iter(|| sequential(&subject, &one_alpha0))
+    });
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    group.bench_function("fixed_centers_one_alpha0_run_one_thread", |b| {
+        b.iter(|| {
+            one_thread.install(|| {
+                sweep::run(&subject, &one_alpha0, &|_| {})
+                    .unwrap()
+                    .points
+                    .len()
+            })
+        })
+    });
     group.finish();
 }
 

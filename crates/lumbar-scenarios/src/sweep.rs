@@ -694,7 +694,7 @@ fn values(r: &Response, within_thesis_range: bool) -> PointValues {
     }
 }
 
-fn failure(e: ScenarioError) -> Outcome {
+fn failure(e: &ScenarioError) -> Outcome {
     match e {
         ScenarioError::Infeasible { .. } => Outcome::Infeasible {
             error: e.to_string(),
@@ -819,6 +819,40 @@ fn search_near(
 /// the same points in the same order whatever thread runs it and whatever ran before. Does
 /// not validate (see [`run`]).
 pub fn run_row(subject: &Subject, spec: &SweepSpec, i: usize) -> Vec<SweepPoint> {
+    run_row_with(subject, spec, i, None)
+}
+
+/// The postures of the grid's angles, one per angle, when every load has the same ALPHA_0
+/// (then every row flexes the same way, and the posture terms, which do not depend on the
+/// load, can be shared); `None` when ALPHA_0 varies with the load.
+fn shared_postures(
+    subject: &Subject,
+    spec: &SweepSpec,
+) -> Option<Vec<Result<PreparedPosture, ScenarioError>>> {
+    let a0 = spec.alpha0.at(spec.loads_lb.value(0));
+    let same = (0..spec.loads_lb.len())
+        .all(|i| spec.alpha0.at(spec.loads_lb.value(i)).to_bits() == a0.to_bits());
+    same.then(|| {
+        (0..spec.angles_deg.len())
+            .into_par_iter()
+            .map(|j| {
+                PreparedPosture::new(
+                    subject,
+                    Angle::from_degrees(a0),
+                    Angle::from_degrees(spec.angles_deg.value(j)),
+                )
+            })
+            .collect()
+    })
+}
+
+/// [`run_row`], with the postures of every angle given when they are shared.
+fn run_row_with(
+    subject: &Subject,
+    spec: &SweepSpec,
+    i: usize,
+    shared: Option<&[Result<PreparedPosture, ScenarioError>]>,
+) -> Vec<SweepPoint> {
     let mut responder = Responder::new();
     let responder = &mut responder;
     let load_lb = spec.loads_lb.value(i);
@@ -831,13 +865,20 @@ pub fn run_row(subject: &Subject, spec: &SweepSpec, i: usize) -> Vec<SweepPoint>
         let flexion_deg = spec.angles_deg.value(j);
         let before = responder.solves();
         let mut from_neighbour = false;
-        let outcome = match PreparedPosture::new(subject, alpha0, Angle::from_degrees(flexion_deg))
-        {
+        let owned;
+        let prepared = match shared {
+            Some(postures) => postures[j].as_ref(),
+            None => {
+                owned = PreparedPosture::new(subject, alpha0, Angle::from_degrees(flexion_deg));
+                owned.as_ref()
+            }
+        };
+        let outcome = match prepared {
             Err(e) => failure(e),
             Ok(prepared) => match &spec.reaction {
                 Reaction::Fractions(f) => {
                     match responder.respond(
-                        &prepared,
+                        prepared,
                         &PerLevel(*f),
                         load,
                         &spec.weights,
@@ -847,14 +888,14 @@ pub fn run_row(subject: &Subject, spec: &SweepSpec, i: usize) -> Vec<SweepPoint>
                             &r,
                             f[0].abs() <= Equalisation::default().thesis_range,
                         )),
-                        Err(e) => failure(e),
+                        Err(e) => failure(&e),
                     }
                 }
                 Reaction::Equalise(protocol) => {
                     let near = match (spec.start, guess) {
                         (Start::Neighbour, Some(g)) => equalise_near(
                             responder,
-                            &prepared,
+                            prepared,
                             load,
                             &spec.weights,
                             spec.t_lim,
@@ -870,7 +911,7 @@ pub fn run_row(subject: &Subject, spec: &SweepSpec, i: usize) -> Vec<SweepPoint>
                         }
                         None => equalise(
                             responder,
-                            &prepared,
+                            prepared,
                             load,
                             &spec.weights,
                             spec.t_lim,
@@ -894,7 +935,7 @@ pub fn run_row(subject: &Subject, spec: &SweepSpec, i: usize) -> Vec<SweepPoint>
                         }
                         Err(e) => {
                             guess = None;
-                            failure(e)
+                            failure(&e)
                         }
                     }
                 }
@@ -925,10 +966,11 @@ pub fn run(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepRun, SweepError> {
     spec.validate(subject)?;
+    let shared = shared_postures(subject, spec);
     let rows: Vec<Vec<SweepPoint>> = (0..spec.loads_lb.len())
         .into_par_iter()
         .map(|i| {
-            let row = run_row(subject, spec, i);
+            let row = run_row_with(subject, spec, i, shared.as_deref());
             progress(row.len());
             row
         })
@@ -1062,6 +1104,26 @@ mod tests {
             (100.0, 0.0)
         );
         assert_eq!(one.at(2, 7).flexion_deg, 70.0);
+    }
+
+    #[test]
+    fn shared_postures_give_the_points_of_rows_that_flex_each_point() {
+        let subject = subject();
+        for reaction in [
+            Reaction::Fractions([0.0, 0.1, 0.2, 0.3, 0.4]),
+            Reaction::Equalise(Equalisation::default()),
+        ] {
+            let mut s = spec(reaction);
+            s.alpha0 = Alpha0::FixedDeg(29.0);
+            assert!(shared_postures(&subject, &s).is_some());
+            let rows: Vec<SweepPoint> = (0..s.loads_lb.len())
+                .flat_map(|i| run_row(&subject, &s, i))
+                .collect();
+            assert_eq!(run(&subject, &s, &|_| {}).unwrap().points, rows);
+        }
+        // ALPHA_0 from Table 8.1 differs between 0, 100 and 200 lb: nothing to share.
+        let s = spec(Reaction::Fractions([0.0; 5]));
+        assert!(shared_postures(&subject, &s).is_none());
     }
 
     #[test]
