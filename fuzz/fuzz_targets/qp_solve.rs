@@ -143,6 +143,23 @@ fn objective_floor(p: &Problem) -> f64 {
     }
 }
 
+/// For a problem without constraints, a lower bound on `|x*|_inf = |G^-1 c|_inf`:
+/// `|c|_inf / (n max |G_ij|)` (0 if there are constraints).
+fn unconstrained_x(p: &Problem) -> f64 {
+    let n = p.n();
+    let bounded = p
+        .lower_bounds()
+        .iter()
+        .chain(p.upper_bounds())
+        .any(|b| b.is_finite());
+    if p.n_equalities() + p.n_inequalities() > 0 || bounded {
+        return 0.0;
+    }
+    let g = p.hessian();
+    let gmax = max_abs((0..n).flat_map(|i| (0..n).map(move |j| g[(i, j)])));
+    max_abs((0..n).map(|i| p.linear()[i])) / (n as f64 * gmax)
+}
+
 /// The largest magnitude in the problem's data.
 fn data_max(p: &Problem) -> f64 {
     let n = p.n();
@@ -236,9 +253,12 @@ fuzz_target!(|data: &[u8]| {
         // or when the rows force x that far (found by this target: 9.5e-130 (x0 + x1 + x2) =
         // -2.9e76, so |x| >= 1e205 and x'Gx ~ 1e410).
         // So is a breakdown when the objective at any feasible point overflows (found by this
-        // target: G = 1.2e103 I and a row forcing |x| >= 3.9e103).
+        // target: G = 1.2e103 I and a row forcing |x| >= 3.9e103), or when an unconstrained
+        // optimum does (found by this target: G = 5e-324 I and c = -862).
         Status::NumericalBreakdown
-            if data_max(&p).max(forced_x(&p)) >= 1e150 || objective_floor(&p) >= 1e300 => {}
+            if data_max(&p).max(forced_x(&p)) >= 1e150
+                || objective_floor(&p) >= 1e300
+                || unconstrained_x(&p) >= 1e300 => {}
         other => panic!(
             "the solver answered {other:?} on {}",
             lumbar_qp::file::problem_to_json(&p).unwrap_or_default()

@@ -273,3 +273,16 @@ fn a_hessian_of_5e_324_is_solved_not_a_breakdown() {
     let k = s.kkt();
     assert!(k.primal == 0.0 && k.stationarity == 0.0, "{k:?}");
 }
+
+/// fuzz/seeds/qp_solve/breakdown-unconstrained-optimum-1e326: G = 5e-324 I, c = (-863,
+/// 8.7e-5), no constraints: the optimum -G^-1 c = (1.7e326, -1.8e319) does not fit in f64, so
+/// a numerical breakdown is the honest answer. A harness error (original message: `the solver
+/// answered NumericalBreakdown`): the target now accepts a breakdown of an unconstrained
+/// problem when |c|_inf / (n max |G_ij|), a lower bound on |x*|, reaches 1e300.
+#[test]
+fn an_unconstrained_optimum_of_1e326_is_a_numerical_breakdown() {
+    let text = r#"{"n": 2, "hessian": [[5e-324, 0.0], [0.0, 5e-324]], "linear": [-862.7450987057505, 8.70786607670964e-05]}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
+}
