@@ -278,7 +278,9 @@ fn a_hessian_of_5e_324_is_solved_not_a_breakdown() {
 /// 8.7e-5), no constraints: the optimum -G^-1 c = (1.7e326, -1.8e319) does not fit in f64, so
 /// a numerical breakdown is the honest answer. A harness error (original message: `the solver
 /// answered NumericalBreakdown`): the target now accepts a breakdown of an unconstrained
-/// problem when |c|_inf / (n max |G_ij|), a lower bound on |x*|, reaches 1e300.
+/// problem when |c|_inf / (n max |G_ij|), a lower bound on |x*|, reaches 1e300. The next run
+/// found the same with a zero equality row, `0 x = 0` (seed
+/// `breakdown-unconstrained-optimum-zero-row`): zero rows now count as no constraint.
 #[test]
 fn an_unconstrained_optimum_of_1e326_is_a_numerical_breakdown() {
     let text = r#"{"n": 2, "hessian": [[5e-324, 0.0], [0.0, 5e-324]], "linear": [-862.7450987057505, 8.70786607670964e-05]}"#;
