@@ -143,8 +143,8 @@ fn objective_floor(p: &Problem) -> f64 {
     }
 }
 
-/// For a problem without constraints, a lower bound on `|x*|_inf = |G^-1 c|_inf`:
-/// `|c|_inf / (n max |G_ij|)` (0 if there are constraints).
+/// For a problem without constraints (zero rows constrain nothing), a lower bound on
+/// `|x*|_inf = |G^-1 c|_inf`: `|c|_inf / (n max |G_ij|)` (0 if there are constraints).
 fn unconstrained_x(p: &Problem) -> f64 {
     let n = p.n();
     let bounded = p
@@ -152,7 +152,10 @@ fn unconstrained_x(p: &Problem) -> f64 {
         .iter()
         .chain(p.upper_bounds())
         .any(|b| b.is_finite());
-    if p.n_equalities() + p.n_inequalities() > 0 || bounded {
+    let (ae, ai) = (p.equality_matrix(), p.inequality_matrix());
+    let rows = (0..ae.nrows()).any(|i| (0..n).any(|j| ae[(i, j)] != 0.0))
+        || (0..ai.nrows()).any(|i| (0..n).any(|j| ai[(i, j)] != 0.0));
+    if rows || bounded {
         return 0.0;
     }
     let g = p.hessian();
