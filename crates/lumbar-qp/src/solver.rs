@@ -179,6 +179,10 @@ struct Workspace {
     /// (1 unless G's largest diagonal entry is outside [2^-40, 2^40]). x is unchanged, the
     /// multipliers come out times `s`.
     obj_scale: f64,
+    /// The scale of `g` as `gradient` left it: `g = sigma (Gx + c)`, `sigma = obj_scale` but
+    /// for a gradient that `obj_scale` would overflow. Multipliers from it are `sigma` times
+    /// the true ones, and the full step of phase 2 is `obj_scale / sigma` times `-J2 J2'g`.
+    gsig: f64,
     // kept between solves (see `run`)
     cache_g: Vec<f64>,
     cache_eq: Vec<f64>,
@@ -230,6 +234,7 @@ impl ActiveSetSolver {
             settings,
             ws: Workspace {
                 obj_scale: 1.0,
+                gsig: 1.0,
                 ..Workspace::default()
             },
         })
@@ -771,8 +776,17 @@ impl Workspace {
         for i in 0..n {
             self.g[i] = dot(&pb.hessian[i * n..i * n + n], &self.x[..n]) + pb.linear[i];
         }
+        self.gsig = self.obj_scale;
         if self.obj_scale != 1.0 {
-            let s = self.obj_scale;
+            // s (Gx + c), unless that would leave [2^-900, 2^900] (a tiny G scaled up and a
+            // large c): then (Gx + c) scaled to about 1, and phase 2 scales its step back.
+            let big = norm_inf(&self.g[..n]);
+            let sg = self.obj_scale * big;
+            if big > 0.0 && big.is_finite() && !(2f64.powi(-900)..=2f64.powi(900)).contains(&sg) {
+                let e = big.log2().floor().clamp(-1022.0, 1022.0) as i32;
+                self.gsig = 2f64.powi(-e);
+            }
+            let s = self.gsig;
             self.g[..n].iter_mut().for_each(|v| *v *= s);
         }
     }
@@ -1009,10 +1023,17 @@ impl Workspace {
         }
 
         // The minimiser on the working set: x = -J2 J2'c + J1 R^-T b_W.
-        self.eqp_point(pb);
-        if !self.x[..n].iter().all(|v| v.is_finite()) {
-            self.x.fill(0.0);
-            return Status::NumericalBreakdown;
+        self.eqp_point(pb, true);
+        // If it overflows (c / G beyond f64, while the constraints may keep the optimum
+        // small), start from the working set's point of least G-norm, J1 R^-T b_W, without
+        // the crash (whose moves need a minimiser), and let phase 1 and phase 2 find the way.
+        let minimiser = self.x[..n].iter().all(|v| v.is_finite());
+        if !minimiser {
+            self.eqp_point(pb, false);
+            if !self.x[..n].iter().all(|v| v.is_finite()) {
+                self.x.fill(0.0);
+                return Status::NumericalBreakdown;
+            }
         }
         self.residuals(pb);
 
@@ -1055,7 +1076,11 @@ impl Workspace {
         let mut best = worst;
         self.x_save[..n].copy_from_slice(&self.x[..n]);
         let mut rounds = 0;
-        while worst_k != NOT_IN && rounds < 3 * n && self.iterations < st.max_iterations {
+        while minimiser
+            && worst_k != NOT_IN
+            && rounds < 3 * n
+            && self.iterations < st.max_iterations
+        {
             rounds += 1;
             let k = worst_k;
             let stuck = self.t == n || {
@@ -1080,7 +1105,7 @@ impl Workspace {
                 };
                 self.release(pb, q);
                 self.iterations += 1;
-                self.eqp_point(pb);
+                self.eqp_point(pb, true);
                 if !self.x[..n].iter().all(|v| v.is_finite()) {
                     self.x.fill(0.0);
                     return Status::NumericalBreakdown;
@@ -1115,7 +1140,7 @@ impl Workspace {
                 // The move cancelled most of x (a nearly singular or tiny G puts the previous
                 // minimiser far away): x + tau z and the residuals updated by tau a'z carry
                 // rounding of the size of the move, not of x. Recompute both from scratch.
-                self.eqp_point(pb);
+                self.eqp_point(pb, true);
                 if !self.x[..n].iter().all(|v| v.is_finite()) {
                     self.x.fill(0.0);
                     return Status::NumericalBreakdown;
@@ -1132,7 +1157,7 @@ impl Workspace {
         if worst_k != NOT_IN && self.most_violated(pb, ftol, 0.0).1 == NOT_IN {
             worst_k = NOT_IN; // what is left is within the feasibility tolerance
         }
-        let mut stationary = true;
+        let mut stationary = minimiser;
         if worst_k != NOT_IN {
             // the crash failed: phase 1 from the least violated point it saw
             self.x[..n].copy_from_slice(&self.x_save[..n]);
@@ -1255,18 +1280,22 @@ impl Workspace {
         (worst, worst_k)
     }
 
-    fn eqp_point(&mut self, pb: &Problem) {
+    /// `x = -J2 J2'c + J1 R^-T b_W`, the minimiser on the working set; without the first term
+    /// (`with_c = false`), the point of least G-norm on it.
+    fn eqp_point(&mut self, pb: &Problem, with_c: bool) {
         let (n, t, ld) = (self.n, self.t, self.ld);
-        self.g[..n].copy_from_slice(&pb.linear);
-        if self.obj_scale != 1.0 {
-            let s = self.obj_scale;
-            self.g[..n].iter_mut().for_each(|v| *v *= s);
-        }
-        self.jt_vec(true);
         self.x[..n].fill(0.0);
-        for c in t..n {
-            let coef = -self.d[c];
-            axpy(coef, &self.j[c * ld..c * ld + n], &mut self.x[..n]);
+        if with_c {
+            self.g[..n].copy_from_slice(&pb.linear);
+            if self.obj_scale != 1.0 {
+                let s = self.obj_scale;
+                self.g[..n].iter_mut().for_each(|v| *v *= s);
+            }
+            self.jt_vec(true);
+            for c in t..n {
+                let coef = -self.d[c];
+                axpy(coef, &self.j[c * ld..c * ld + n], &mut self.x[..n]);
+            }
         }
         // w = R^-T b_W by forward substitution (column i of R is contiguous); reuse lam.
         for i in 0..t {
@@ -1614,7 +1643,13 @@ impl Workspace {
                 return Status::NumericalBreakdown;
             }
             let (alpha_max, k) = self.ratio_test(pb, false, bland);
-            let blocked = k != NOT_IN && alpha_max < 1.0;
+            // the full step, in units of p (1 unless the gradient was rescaled)
+            let full = if self.gsig == self.obj_scale {
+                1.0
+            } else {
+                self.obj_scale / self.gsig
+            };
+            let blocked = k != NOT_IN && alpha_max < full;
             if blocked {
                 self.jt_normal(pb, k, false);
                 if !self.blocking_independent(dep) {
@@ -1622,7 +1657,7 @@ impl Workspace {
                     continue;
                 }
             }
-            let alpha = if blocked { alpha_max } else { 1.0 };
+            let alpha = if blocked { alpha_max } else { full };
             self.step(alpha);
             self.iterations += 1;
             degenerate = if alpha == 0.0 { degenerate + 1 } else { 0 };
@@ -1652,9 +1687,9 @@ impl Workspace {
             self.jt_vec(true);
             self.multipliers_from_d();
         }
-        // back to the problem's units: g = Gx + c, multipliers over s (exact: s is a power of 2)
-        let inv = 1.0 / self.obj_scale;
-        if self.obj_scale != 1.0 {
+        // back to the problem's units: g = Gx + c, multipliers over sigma (exact: a power of 2)
+        let inv = 1.0 / self.gsig;
+        if self.gsig != 1.0 {
             self.g[..n].iter_mut().for_each(|v| *v *= inv);
         }
         self.objective = 0.5 * dot(&self.x[..n], &self.g[..n])

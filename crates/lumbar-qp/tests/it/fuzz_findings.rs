@@ -288,3 +288,40 @@ fn an_unconstrained_optimum_of_1e326_is_a_numerical_breakdown() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
 }
+
+/// fuzz/seeds/qp_solve/breakdown-overflowing-minimiser-bounded-by-a-row: G = 5e-324 I,
+/// c0 = -8.6e5 pushes x0 towards +1.7e329, and the row -862749 x0 >= 878431 stops it at
+/// x0 = -1.018; x1 = -c1/G = -1. A moderate optimum, reported `NumericalBreakdown`.
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// Root cause: the solve starts from the unconstrained minimiser, which overflows, and gave
+/// up there; with G scaled to about 1 (finding 12) `s c` overflows too. Now an overflowing
+/// first minimiser is replaced by the working set's point of least G-norm (the crash is
+/// skipped), and a gradient that the scale would overflow is scaled to about 1 instead,
+/// phase 2 stretching its step by the ratio: the row blocks the step and x0 is found. x1 stays
+/// at 0: its gradient G11 x1 + c1 is at most 5e-324 and underflows next to g0 = -8.6e5, so
+/// f64 cannot tell x1 = 0 from x1 = -1 (the stationarity residual is 5e-324).
+#[test]
+fn an_overflowing_minimiser_bounded_by_a_row_is_solved() {
+    let text = r#"{"n": 2, "hessian": [[5e-324, 0.0], [0.0, 5e-324]], "linear": [-862775.6162838896, 5e-324], "equalities": {"matrix": [[-0.0, -0.0]], "rhs": [-0.0]}, "inequalities": {"matrix": [[-862749.0130545334, -0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]], "lower": [878431.4076781418, 0.0, 0.0, 0.0, 0.0]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let x = s.x();
+    let x0 = -878431.4076781418 / 862749.0130545334;
+    assert!(
+        (x[0] - x0).abs() < 1e-15 * 2.0 && (-1.0..=0.0).contains(&x[1]),
+        "{x:?}"
+    );
+    // g0 = -862775.6 = lambda a0: lambda = 1.00003
+    let l = s.multipliers().inequalities[0];
+    assert!(
+        (l - 862775.6162838896 / 862749.0130545334).abs() < 1e-12,
+        "{l}"
+    );
+    let k = s.kkt();
+    assert!(
+        k.primal <= 1e-9 && k.stationarity <= 1e-9 * 862775.0,
+        "{k:?}"
+    );
+}
