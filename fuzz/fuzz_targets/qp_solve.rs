@@ -143,24 +143,29 @@ fn objective_floor(p: &Problem) -> f64 {
     }
 }
 
-/// For a problem without constraints (zero rows constrain nothing), a lower bound on
-/// `|x*|_inf = |G^-1 c|_inf`: `|c|_inf / (n max |G_ij|)` (0 if there are constraints).
+/// A lower bound on `|x*|_inf` from the variables that no constraint touches: for a problem
+/// without constraints (zero rows constrain nothing), `|c|_inf / (n max |G_ij|)` (a bound on
+/// `|G^-1 c|`); for a free variable j that no row touches, has no finite bound and is
+/// decoupled in G (`G_ij = 0` for i != j), exactly `|c_j| / G_jj`. 0 if neither applies.
 fn unconstrained_x(p: &Problem) -> f64 {
     let n = p.n();
-    let bounded = p
-        .lower_bounds()
-        .iter()
-        .chain(p.upper_bounds())
-        .any(|b| b.is_finite());
-    let (ae, ai) = (p.equality_matrix(), p.inequality_matrix());
-    let rows = (0..ae.nrows()).any(|i| (0..n).any(|j| ae[(i, j)] != 0.0))
-        || (0..ai.nrows()).any(|i| (0..n).any(|j| ai[(i, j)] != 0.0));
-    if rows || bounded {
-        return 0.0;
-    }
     let g = p.hessian();
-    let gmax = max_abs((0..n).flat_map(|i| (0..n).map(move |j| g[(i, j)])));
-    max_abs((0..n).map(|i| p.linear()[i])) / (n as f64 * gmax)
+    let (ae, ai) = (p.equality_matrix(), p.inequality_matrix());
+    let touched = |j: usize| {
+        (0..ae.nrows()).any(|i| ae[(i, j)] != 0.0)
+            || (0..ai.nrows()).any(|i| ai[(i, j)] != 0.0)
+            || p.lower_bounds()[j].is_finite()
+            || p.upper_bounds()[j].is_finite()
+    };
+    let free: Vec<usize> = (0..n).filter(|&j| !touched(j)).collect();
+    if free.len() == n {
+        let gmax = max_abs((0..n).flat_map(|i| (0..n).map(move |j| g[(i, j)])));
+        return max_abs((0..n).map(|i| p.linear()[i])) / (n as f64 * gmax);
+    }
+    free.iter()
+        .filter(|&&j| (0..n).all(|i| i == j || g[(i, j)] == 0.0))
+        .map(|&j| p.linear()[j].abs() / g[(j, j)])
+        .fold(0.0, f64::max)
 }
 
 /// The largest magnitude in the problem's data.
