@@ -791,6 +791,28 @@ impl Workspace {
         }
     }
 
+    /// `g` (`gradient`) and `d = J'g`, with `g` scaled down by a power of 2 (and `gsig` with
+    /// it) if `J'g` would overflow: `|J'g|_inf`, or `None` if even that overflows.
+    fn gradient_in_j(&mut self, pb: &Problem) -> Option<f64> {
+        let n = self.n;
+        self.gradient(pb);
+        self.jt_vec(true);
+        let dn = norm_inf(&self.d[..n]);
+        if dn <= 2f64.powi(1000) {
+            return Some(dn);
+        }
+        let big = norm_inf(&self.g[..n]);
+        if !(big.is_finite() && big > 0.0) {
+            return None;
+        }
+        let f = 2f64.powi(-(big.log2().floor().clamp(-1022.0, 1022.0) as i32));
+        self.g[..n].iter_mut().for_each(|v| *v *= f);
+        self.gsig *= f;
+        self.jt_vec(true);
+        let dn = norm_inf(&self.d[..n]);
+        dn.is_finite().then_some(dn)
+    }
+
     /// Residuals `a_k'x - b_k` of every existing constraint, from scratch (by family: rows
     /// are contiguous slices, bounds are single entries).
     fn residuals(&mut self, pb: &Problem) {
@@ -1096,8 +1118,10 @@ impl Workspace {
                 // No room for the violated row: release the member with the most negative
                 // multiplier (it is not in the optimal working set) and move to the minimiser
                 // on the rest. If every multiplier is non-negative, give up: phase 1.
-                self.gradient(pb);
-                self.jt_vec(true);
+                if self.gradient_in_j(pb).is_none() {
+                    self.x.fill(0.0);
+                    return Status::NumericalBreakdown;
+                }
                 self.multipliers_from_d();
                 let gscale = norm_inf(&self.g[..n]);
                 let Some(q) = self.pick_release(false, gscale, st) else {
@@ -1604,10 +1628,10 @@ impl Workspace {
                 self.residuals(pb);
             }
             let (ld, t) = (self.ld, self.t);
-            self.gradient(pb);
-            self.jt_vec(true);
+            let Some(dn) = self.gradient_in_j(pb) else {
+                return Status::NumericalBreakdown;
+            };
             if !stationary {
-                let dn = norm_inf(&self.d[..n]);
                 let yn = norm_inf(&self.d[t..n]);
                 if yn <= STATIONARY_TINY * dn.max(f64::MIN_POSITIVE) {
                     stationary = true;
@@ -1684,7 +1708,9 @@ impl Workspace {
         }
         let with_multipliers = with_multipliers && self.ld == n;
         if with_multipliers && !self.lam_current {
-            self.jt_vec(true);
+            // (an overflow left here shows in the multipliers and the residuals, and `run`
+            // reports the non-finite result as a breakdown)
+            let _finite = self.gradient_in_j(pb);
             self.multipliers_from_d();
         }
         // back to the problem's units: g = Gx + c, multipliers over sigma (exact: a power of 2)

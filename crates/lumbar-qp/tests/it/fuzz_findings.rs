@@ -328,3 +328,30 @@ fn an_overflowing_minimiser_bounded_by_a_row_is_solved() {
         "{k:?}"
     );
 }
+
+/// fuzz/seeds/qp_solve/optimal-without-multiplier-linear-5e303: n = 1, G = 4.7e-10, c =
+/// -5.5e303 pushes x up against x <= -9.3e-10 (rows x <= 1 beside it). Reported `Optimal` at
+/// x = 0 with no multiplier: a stationarity residual of 5.5e303.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 9.313225750491594e-10, dual:
+/// 0.0, complementarity: 0.0, stationarity: 5.486129300609642e303 }`.
+///
+/// Root cause: `J'g = -5.5e303 * 4.6e4` overflows to -inf, and the stationarity test
+/// `|J2'g| <= 1e-14 |J'g|` read `inf <= inf` as true: an empty working set "stationary" at
+/// x = 0. `J'g` is now checked, and a gradient it would overflow is scaled down by a power of
+/// 2 (phase 2 stretching its step by as much): the bound blocks the step and gets its
+/// multiplier, 5.5e303.
+#[test]
+fn a_gradient_whose_transform_overflows_is_not_read_as_stationary() {
+    let text = r#"{"n": 1, "hessian": [[4.656612877414201e-10]], "linear": [-5.486129300609642e+303], "inequalities": {"matrix": [[-4.656612875245797e-10], [-4.656612875245797e-10], [-4.656612875245797e-10]], "lower": [-4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10]}, "bounds": {"lower": [-0.0001525445841963145], "upper": [-9.313225750491594e-10]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert_eq!(s.working_set(), &[ConstraintId::Upper(0)]);
+    let l = s.multipliers().upper[0];
+    assert!((l / 5.486129300609642e303 - 1.0).abs() < 1e-12, "{l}");
+    let k = s.kkt();
+    assert!(
+        k.primal <= 1e-9 && k.stationarity <= 1e-12 * 5.5e303,
+        "{k:?}"
+    );
+}
