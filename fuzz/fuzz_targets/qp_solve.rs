@@ -143,10 +143,11 @@ fn objective_floor(p: &Problem) -> f64 {
     }
 }
 
-/// A lower bound on `|x*|_inf` from the variables that no constraint touches: for a problem
+/// A lower bound on `|x*|_inf` from the variables the constraints leave free: for a problem
 /// without constraints (zero rows constrain nothing), `|c|_inf / (n max |G_ij|)` (a bound on
-/// `|G^-1 c|`); for a free variable j that no row touches, has no finite bound and is
-/// decoupled in G (`G_ij = 0` for i != j), exactly `|c_j| / G_jj`. 0 if neither applies.
+/// `|G^-1 c|`); for a variable j decoupled in G (`G_ij = 0` for i != j) that nothing stops in
+/// the direction `-c_j` pushes it (no equality row touches it, every inequality row grows
+/// that way, the bound that way is infinite), exactly `|c_j| / G_jj`. 0 if neither applies.
 fn unconstrained_x(p: &Problem) -> f64 {
     let n = p.n();
     let g = p.hessian();
@@ -157,14 +158,26 @@ fn unconstrained_x(p: &Problem) -> f64 {
             || p.lower_bounds()[j].is_finite()
             || p.upper_bounds()[j].is_finite()
     };
-    let free: Vec<usize> = (0..n).filter(|&j| !touched(j)).collect();
-    if free.len() == n {
+    if (0..n).all(|j| !touched(j)) {
         let gmax = max_abs((0..n).flat_map(|i| (0..n).map(move |j| g[(i, j)])));
         return max_abs((0..n).map(|i| p.linear()[i])) / (n as f64 * gmax);
     }
-    free.iter()
-        .filter(|&&j| (0..n).all(|i| i == j || g[(i, j)] == 0.0))
-        .map(|&j| p.linear()[j].abs() / g[(j, j)])
+    let unstopped = |j: usize| {
+        let dir = -p.linear()[j];
+        let bound = if dir > 0.0 {
+            p.upper_bounds()[j]
+        } else {
+            p.lower_bounds()[j]
+        };
+        dir != 0.0
+            && (0..ae.nrows()).all(|i| ae[(i, j)] == 0.0)
+            && (0..ai.nrows()).all(|i| ai[(i, j)] * dir >= 0.0)
+            && bound.is_infinite()
+            && (0..n).all(|i| i == j || g[(i, j)] == 0.0)
+    };
+    (0..n)
+        .filter(|&j| unstopped(j))
+        .map(|j| p.linear()[j].abs() / g[(j, j)])
         .fold(0.0, f64::max)
 }
 

@@ -283,7 +283,10 @@ fn a_hessian_of_5e_324_is_solved_not_a_breakdown() {
 /// `breakdown-unconstrained-optimum-zero-row`): zero rows now count as no constraint; and the
 /// one after with rows that hold x1 = 0 but leave x0 free (seed
 /// `breakdown-free-variable-optimum-1e329`: x0* = 8.6e5 / 5e-324): a free variable that no row
-/// touches and G does not couple has x_j* = -c_j / G_jj, which the target now checks too.
+/// touches and G does not couple has x_j* = -c_j / G_jj, which the target now checks too;
+/// and the one after that with x0 >= 0 beside c0 = -8.6e5 (seed
+/// `breakdown-unstopped-variable-optimum-1e329`): a row that grows the way c pushes does not
+/// stop the variable either.
 #[test]
 fn an_unconstrained_optimum_of_1e326_is_a_numerical_breakdown() {
     let text = r#"{"n": 2, "hessian": [[5e-324, 0.0], [0.0, 5e-324]], "linear": [-862.7450987057505, 8.70786607670964e-05]}"#;
