@@ -181,6 +181,17 @@ fn unconstrained_x(p: &Problem) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The largest `c_j^2 / G_jj`: the scale of the objective's linear-over-quadratic balance
+/// (`-c_j^2 / 2 G_jj` is the least objective along coordinate j). When it overflows, an
+/// optimum that the constraints do not stop close by has an objective beyond f64.
+fn linear_over_quadratic(p: &Problem) -> f64 {
+    let g = p.hessian();
+    (0..p.n())
+        .filter(|&j| g[(j, j)] > 0.0)
+        .map(|j| p.linear()[j] * p.linear()[j] / g[(j, j)])
+        .fold(0.0, f64::max)
+}
+
 /// The largest magnitude in the problem's data.
 fn data_max(p: &Problem) -> f64 {
     let n = p.n();
@@ -275,11 +286,15 @@ fuzz_target!(|data: &[u8]| {
         // -2.9e76, so |x| >= 1e205 and x'Gx ~ 1e410).
         // So is a breakdown when the objective at any feasible point overflows (found by this
         // target: G = 1.2e103 I and a row forcing |x| >= 3.9e103), or when an unconstrained
-        // optimum does (found by this target: G = 5e-324 I and c = -862).
+        // optimum does (found by this target: G = 5e-324 I and c = -862), or, with a weaker
+        // check, when c^2 / G overflows (found by this target: G = 5e-324 I, c = -8.6e5 and
+        // a row x0 + x1 <= 1 along which the objective falls to -7e334). Such problems with
+        // a moderate optimum are solved (fuzz_findings.rs); this check no longer sees them.
         Status::NumericalBreakdown
             if data_max(&p).max(forced_x(&p)) >= 1e150
                 || objective_floor(&p) >= 1e300
-                || unconstrained_x(&p) >= 1e300 => {}
+                || unconstrained_x(&p) >= 1e300
+                || linear_over_quadratic(&p) >= 1e300 => {}
         other => panic!(
             "the solver answered {other:?} on {}",
             lumbar_qp::file::problem_to_json(&p).unwrap_or_default()

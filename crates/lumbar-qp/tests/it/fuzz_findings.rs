@@ -358,3 +358,19 @@ fn a_gradient_whose_transform_overflows_is_not_read_as_stationary() {
         "{k:?}"
     );
 }
+
+/// fuzz/seeds/qp_solve/breakdown-objective-falls-along-a-row: G = 5e-324 I, c = (-8.6e5,
+/// -4.7e-4), x0 >= 0.14 and x0 + x1 <= 1: the objective falls along the row until the
+/// quadratic term stops it near |x| = 1.7e329, at an objective of about -7e334. A numerical
+/// breakdown is the honest answer. A harness error (original message: `the solver answered
+/// NumericalBreakdown`): the target now also accepts a breakdown when some c_j^2 / G_jj
+/// reaches 1e300, a weaker check that no longer sees problems of that scale whose optimum is
+/// moderate; those are covered here (`an_overflowing_minimiser_bounded_by_a_row_is_solved`,
+/// `a_gradient_whose_transform_overflows_is_not_read_as_stationary`).
+#[test]
+fn an_objective_falling_along_a_row_to_7e334_is_a_numerical_breakdown() {
+    let text = r#"{"n": 2, "hessian": [[5e-324, 0.0], [0.0, 5e-324]], "linear": [-862775.6162838896, -0.0004656612875245797], "inequalities": {"matrix": [[-0.0004656612875245797, -0.0004656612875245797], [-0.0004656612875245797, -0.0004656612875245797], [-0.0004656612875245797, -0.0004656612875245797]], "lower": [-0.0004656612875245797, -0.0004656612875245797, -0.0004656612875245797]}, "bounds": {"lower": [0.13643875724470184, null], "upper": [null, null]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
+}
