@@ -848,12 +848,7 @@ impl Workspace {
     fn run(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> Status {
         self.overflow = false;
         let mut status = self.run_inner(pb, st, warm);
-        // `primal` is the largest absolute violation: at most the tolerance passes at once
-        // (the common case), anything above is checked row by row against its own scale.
-        if status == Status::Optimal
-            && self.kkt.primal > st.feasibility_tolerance
-            && !self.verified_feasible(pb, st)
-        {
+        if status == Status::Optimal && !self.feasible_or_refined(pb, st) {
             let iterations = self.iterations;
             let mut restart = std::mem::take(&mut self.restart);
             restart.clear();
@@ -861,10 +856,7 @@ impl Workspace {
             status = self.run_inner(pb, st, &restart);
             self.restart = restart;
             self.iterations += iterations;
-            if status == Status::Optimal
-                && self.kkt.primal > st.feasibility_tolerance
-                && !self.verified_feasible(pb, st)
-            {
+            if status == Status::Optimal && !self.feasible_or_refined(pb, st) {
                 self.overflow = true; // reported as a breakdown below
             }
         }
@@ -886,6 +878,56 @@ impl Workspace {
             return Status::NumericalBreakdown;
         }
         status
+    }
+
+    /// Whether the optimum just found is feasible (`verified_feasible`), after up to two steps
+    /// of iterative refinement on its working set if it is not: an ill-conditioned `J` (G's
+    /// pivots 1e-7 of each other) computes even a vertex of fixed variables to 1e-7 only.
+    /// `primal` is the largest absolute violation: at most the tolerance passes at once (the
+    /// common case), anything above is checked row by row against its own scale.
+    fn feasible_or_refined(&mut self, pb: &Problem, st: &Settings) -> bool {
+        let ok =
+            |ws: &Self| ws.kkt.primal <= st.feasibility_tolerance || ws.verified_feasible(pb, st);
+        if ok(self) {
+            return true;
+        }
+        for _ in 0..2 {
+            self.refine(pb);
+            if !self.x[..self.n].iter().all(|v| v.is_finite()) {
+                return false;
+            }
+            self.working_set.clear();
+            for v in [
+                &mut self.mult_eq,
+                &mut self.mult_ineq,
+                &mut self.mult_lo,
+                &mut self.mult_up,
+            ] {
+                v.fill(0.0);
+            }
+            self.lam_current = false;
+            self.finish(pb, true);
+            if ok(self) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// One step of iterative refinement of `x` on the working set (phase 2's factorisation):
+    /// `x += J1 R^-T (b_W - N'x)`, the least G-norm correction that makes the members active.
+    fn refine(&mut self, pb: &Problem) {
+        let (n, t, ld) = (self.n, self.t, self.ld);
+        for i in 0..t {
+            let k = self.w[i];
+            let r = self.rhs(pb, k) - self.normal_dot(pb, k, &self.x[..n]);
+            let s = dot(&self.r[i * ld..i * ld + i], &self.lam[..i]);
+            self.lam[i] = (r - s) / self.r[i * ld + i];
+        }
+        for c in 0..t {
+            let coef = self.lam[c];
+            axpy(coef, &self.j[c * ld..c * ld + n], &mut self.x[..n]);
+        }
     }
 
     /// Whether the current `x` (residuals fresh, as `finish` leaves them) satisfies every

@@ -374,3 +374,27 @@ fn an_objective_falling_along_a_row_to_7e334_is_a_numerical_breakdown() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
 }
+
+/// fuzz/seeds/qp_solve/fixed-vertex-refined: four variables all fixed at 0.2118 by their
+/// bounds, G nearly singular (G00 = 2e-4, strongly coupled to x1). Computed through the
+/// ill-conditioned `J`, the vertex came out with x0 off by 1.5e-7; the verification of
+/// finding 10 rejected it, the restart computed the same, and the answer was a breakdown
+/// (before the verification it was `Optimal` with a violation of 1.5e-7).
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// Root cause: accuracy of `x = J1 R^-T b_W` when `J` is ill-conditioned. An optimum that
+/// fails the verification now gets up to two steps of iterative refinement on its working
+/// set, `x += J1 R^-T (b_W - N'x)`, before the restart: the violation goes to 2e-15.
+#[test]
+fn a_vertex_of_fixed_variables_on_a_nearly_singular_hessian_is_refined() {
+    let text = r#"{"n": 4, "hessian": [[0.00020034571410351747, -0.005307965126271456, -1.2984534627140072e-09, -0.005328697677715566], [-0.005307965126271456, 0.14063033874302774, 0.0007110405147780652, 0.14080991279696423], [-1.2984534627140072e-09, 0.0007110405147780652, 0.5278930684914169, -0.27377570567563353], [-0.005328697677715566, 0.14080991279696423, -0.27377570567563353, 0.4254575227020328]], "linear": [0.0, 0.0, 0.21152056530654456, 0.21176470593165825], "bounds": {"lower": [0.21176470593165825, 0.21176470593165825, 0.21176470593165825, 0.21176470593165825], "upper": [0.21176470593165825, 0.21176470593165825, 0.21176470593165825, 0.21176470593165825]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(s.kkt().primal <= 1e-14, "{:?}", s.kkt());
+    assert!(
+        s.x()
+            .iter()
+            .all(|&v| (v - 0.21176470593165825).abs() <= 1e-14)
+    );
+}
