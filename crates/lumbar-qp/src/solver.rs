@@ -937,8 +937,9 @@ impl Workspace {
         let (n, me, mi) = (self.n, self.me, self.mi);
         let ftol = st.feasibility_tolerance;
         let xs = norm_inf(&self.x[..n]);
-        let eq_ok = (0..me)
-            .all(|k| self.res[k].abs() <= ftol * (1.0 + pb.eq_rhs[k].abs() + xs * self.anorm[k]));
+        let eq_ok = (0..me).all(|k| {
+            self.res[k].abs() <= (ftol * (1.0 + pb.eq_rhs[k].abs()) + (ftol * xs) * self.anorm[k])
+        });
         let fixed_ok = self
             .fix_idx
             .iter()
@@ -1260,7 +1261,8 @@ impl Workspace {
         let mut worst = 0.0_f64;
         let mut worst_k = NOT_IN;
         let mut check = |k: usize, r: f64, b: f64, an: f64| {
-            let score = if r < -rel * (1.0 + b.abs() + xs * an) {
+            // (rel xs) an, not rel (xs an): |x| 1e8 times a row of 1e300 overflows
+            let score = if r < -(rel * (1.0 + b.abs()) + (rel * xs) * an) {
                 -r
             } else {
                 0.0
@@ -1310,7 +1312,7 @@ impl Workspace {
         for (i, (((r, &az), &b), &an)) in rows.enumerate() {
             let v = *r + tau * az;
             *r = v;
-            let score = if v < -rel * (1.0 + b.abs() + xs * an) {
+            let score = if v < -(rel * (1.0 + b.abs()) + (rel * xs) * an) {
                 -v
             } else {
                 0.0

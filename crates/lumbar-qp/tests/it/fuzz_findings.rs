@@ -398,3 +398,21 @@ fn a_vertex_of_fixed_variables_on_a_nearly_singular_hessian_is_refined() {
             .all(|&v| (v - 0.21176470593165825).abs() <= 1e-14)
     );
 }
+
+/// fuzz/seeds/qp_solve/optimal-but-infeasible-tolerance-overflow: six variables, rows of
+/// 1e300 (one of them 1e300 (x4 + x5) >= 1e300), G nearly singular. Reported `Optimal` with
+/// x4 + x5 = -2531, a violation of 2.5e303.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 2.5324105626298145e303, dual:
+/// 0.0, complementarity: 7.998561613139634e-15, stationarity: 3.469446951953614e-18 }`.
+///
+/// Root cause: the verification of finding 10 was there, but its tolerance `ftol (1 + |b| +
+/// |x| |a|)` overflowed (|x| = 1.3e8, |a| = 1.4e300): an infinite tolerance passes anything.
+/// It is now formed as `ftol (1 + |b|) + (ftol |x|) |a|`, and the rejected optimum ends, after
+/// refinement and a restart, as a breakdown (the data reach 1e300).
+#[test]
+fn a_verification_tolerance_that_overflows_does_not_pass_an_infeasible_point() {
+    let text = r#"{"n": 6, "hessian": [[0.7443291058064564, 0.0, 0.0, 0.0, 4.0174699346884033e-10, 4.0174699346884033e-10], [0.0, 4.656612875245797e-10, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 4.656612875245797e-10, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 4.656612875245797e-10, 0.0, 0.0], [4.0174699346884033e-10, 0.0, 0.0, 0.0, 7.083173592040008e-06, -1.2789682519419345e-13], [4.0174699346884033e-10, 0.0, 0.0, 0.0, -1.2789682519419345e-13, 4.656612888256223e-10]], "linear": [-4.656612875245797e-10, -0.06250000049476512, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10], "inequalities": {"matrix": [[-4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -3.0430965139731283e-05, -4.656612875245797e-10], [-4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -0.06274509479419565, 1e+300, 1e+300], [1e+300, 1e+300, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10]], "lower": [-4.656612875245797e-10, 1e+300, 0.0078124995379766915]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
+}
