@@ -886,8 +886,10 @@ impl Workspace {
     /// `primal` is the largest absolute violation: at most the tolerance passes at once (the
     /// common case), anything above is checked row by row against its own scale.
     fn feasible_or_refined(&mut self, pb: &Problem, st: &Settings) -> bool {
-        let ok =
-            |ws: &Self| ws.kkt.primal <= st.feasibility_tolerance || ws.verified_feasible(pb, st);
+        let ok = |ws: &Self| {
+            (ws.kkt.primal <= st.feasibility_tolerance || ws.verified_feasible(pb, st))
+                && ws.members_active(pb, st)
+        };
         if ok(self) {
             return true;
         }
@@ -912,6 +914,20 @@ impl Workspace {
             }
         }
         false
+    }
+
+    /// Whether every member of the working set is active at `x` (residuals fresh) to the
+    /// tolerance of `verified_feasible`: iterates of size 4e11 (nearly parallel rows) on the
+    /// way to an optimum of size 1 leave a member's residual at 4e-5 by cancellation.
+    fn members_active(&self, pb: &Problem, st: &Settings) -> bool {
+        let ftol = st.feasibility_tolerance;
+        let members = || self.w[..self.t].iter().map(|&k| (k, self.res[k].abs()));
+        if members().all(|(_, r)| r <= ftol) {
+            return true;
+        }
+        let xs = norm_inf(&self.x[..self.n]);
+        members()
+            .all(|(k, r)| r <= ftol * (1.0 + self.rhs(pb, k).abs()) + (ftol * xs) * self.anorm[k])
     }
 
     /// One step of iterative refinement of `x` on the working set (phase 2's factorisation):

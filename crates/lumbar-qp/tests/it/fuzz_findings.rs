@@ -416,3 +416,32 @@ fn a_verification_tolerance_that_overflows_does_not_pass_an_infeasible_point() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
 }
+
+/// fuzz/seeds/qp_solve/member-off-its-row-after-cancellation: four variables, six nearly
+/// parallel rows (entries 0.706-0.741), x0 >= 0.737. The crash ends on a vertex of those rows
+/// at |x| = 4e11; phase 2 walks back to an optimum of size 1, and the cancellation leaves the
+/// active row 0 with a residual of 4.1e-5: `Optimal` with a complementarity of 2.6e-5
+/// (multiplier 0.63).
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 0.0, dual: 0.0,
+/// complementarity: 2.5942649865535544e-5, stationarity: 2.220446049250313e-16 }`.
+///
+/// Root cause: as finding 10, but the point stayed feasible: it was off an active row, not
+/// across one. The verification now also asks every member of the working set to be active
+/// to the feasibility tolerance; the refinement step puts x back on the row (complementarity
+/// 7e-17, stationarity 1e-16).
+#[test]
+fn a_member_left_off_its_row_by_cancellation_is_refined() {
+    let text = r#"{"n": 4, "hessian": [[0.5182006930114514, 4.47034836680623e-08, 1.1174994378120123e-05, 1.753077790904404e-10], [4.47034836680623e-08, 0.3764705887886234, 3.5247360618626132e-12, 5.551115128295662e-17], [1.1174994378120123e-05, 3.5247360618626132e-12, 0.37647058966972413, -3.455941640683945e-10], [1.753077790904404e-10, 5.551115128295662e-17, -3.455941640683945e-10, 1.0690531603988012]], "linear": [0.7372549021324398, 0.7372549021324398, -4.656612875245797e-10, 0.7058900123023847], "inequalities": {"matrix": [[0.7058823531055275, 0.7372559731534012, 0.7372549021324398, 0.7372549021324398], [0.7372549021324398, 0.7372549021324398, 0.7372549021324398, 0.7382314646328946], [0.7372549021324398, 0.7058828318053311, 0.7372549002697947, 0.7372549021324398], [0.7372549021324398, 0.7372587168297072, 0.7372549021324398, 0.7372549021324398], [0.741210937379492, 0.7372549021324398, 0.7372549021324398, 0.7372549021324398], [0.0063418149977651495, -0.3764705887886093, -0.3764705887886093, -0.3764705887886093]], "lower": [0.7372544252952814, 0.7372549021324398, 0.7372549021324398, -4.656612875245797e-10, 0.7372549021324398, -0.3764705887886093]}, "bounds": {"lower": [0.7372549021324398, null, null, null], "upper": [null, null, null, null]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let k = s.kkt();
+    assert!(
+        k.primal <= 1e-15 && k.complementarity <= 1e-15 && k.stationarity <= 1e-15,
+        "{k:?}"
+    );
+    assert_eq!(
+        s.working_set(),
+        &[ConstraintId::Lower(0), ConstraintId::Inequality(0)]
+    );
+}
