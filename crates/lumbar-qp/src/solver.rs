@@ -174,6 +174,8 @@ struct Workspace {
     tail2: f64,
     /// a dependency test of this solve overflowed
     overflow: bool,
+    /// `d` was formed from `g` without its entries at the working set's bounds (`jt_vec`)
+    masked: bool,
     /// The objective's scale `s`, a power of 4: the solver factorises `sG` and works with
     /// `s (Gx + c)`, so that `J = (sL)^-T` stays far from overflow whatever the scale of G
     /// (1 unless G's largest diagonal entry is outside [2^-40, 2^40]). x is unchanged, the
@@ -750,11 +752,42 @@ impl Workspace {
     }
 
     /// `d = J' v` over the first `nd` entries of `v`.
+    ///
+    /// The entries of `g` at the variables whose bounds are in the working set are left out
+    /// (`masked`), and `multipliers_from_d` adds them back exactly: `g_j e_j` is `+-g_j` times
+    /// the bound's own normal, so its multiplier takes `+-g_j` and no other multiplier and no
+    /// step changes. Through `J` they would be mixed in with rounding `1e-16 |g_j| |J|`, which
+    /// for a fixed variable with `g_j = 2.9e76` swamped the rest (the step came out at 1.8e59,
+    /// the other multipliers at -9e58).
     fn jt_vec(&mut self, use_g: bool) {
-        let (nd, ld) = (self.nd, self.ld);
+        let (nd, ld, t) = (self.nd, self.ld, self.t);
         let v = if use_g { &self.g } else { &self.p };
+        let (lo, hi) = (self.me + self.mi, self.me + self.mi + 2 * self.n);
+        let mut masked = false;
+        for &k in &self.w[..t] {
+            if (lo..hi).contains(&k) {
+                if !masked {
+                    self.hh[..nd].copy_from_slice(&v[..nd]);
+                    masked = true;
+                }
+                self.hh[(k - lo) % self.n] = 0.0;
+            }
+        }
+        self.masked = masked;
+        let v = if masked { &self.hh } else { v };
         for c in 0..nd {
             self.d[c] = dot(&self.j[c * ld..c * ld + nd], &v[..nd]);
+        }
+    }
+
+    /// `|g|_inf` for the release tolerance, without the entries `jt_vec` left out: a bound's
+    /// multiplier of 1e300 must not make a row's -1e7 look like rounding.
+    fn gradient_scale(&self) -> f64 {
+        let n = self.n;
+        if self.masked {
+            norm_inf(&self.hh[..n])
+        } else {
+            norm_inf(&self.g[..n])
         }
     }
 
@@ -767,6 +800,18 @@ impl Workspace {
                 s -= self.r[c * ld + i] * self.lam[c];
             }
             self.lam[i] = s / self.r[i * ld + i];
+        }
+        if self.masked {
+            // the bounds' own entries of g, left out of d by `jt_vec`
+            let (lo, n) = (self.me + self.mi, self.n);
+            for i in 0..t {
+                let k = self.w[i];
+                if (lo..lo + n).contains(&k) {
+                    self.lam[i] += self.g[k - lo];
+                } else if (lo + n..lo + 2 * n).contains(&k) {
+                    self.lam[i] -= self.g[k - lo - n];
+                }
+            }
         }
     }
 
@@ -926,8 +971,15 @@ impl Workspace {
             return true;
         }
         let xs = norm_inf(&self.x[..self.n]);
-        members()
-            .all(|(k, r)| r <= ftol * (1.0 + self.rhs(pb, k).abs()) + (ftol * xs) * self.anorm[k])
+        let rows = self.me + self.mi;
+        members().all(|(k, r)| {
+            let round = if k < rows {
+                (ftol * xs) * self.anorm[k]
+            } else {
+                0.0
+            };
+            r <= ftol * (1.0 + self.rhs(pb, k).abs()) + round
+        })
     }
 
     /// One step of iterative refinement of `x` on the working set (phase 2's factorisation):
@@ -947,8 +999,9 @@ impl Workspace {
     }
 
     /// Whether the current `x` (residuals fresh, as `finish` leaves them) satisfies every
-    /// constraint to `feasibility_tolerance * (1 + |b| + |a| |x|_inf)`: the tolerance of the
-    /// settings plus the rounding of `a'x`.
+    /// constraint to `feasibility_tolerance * (1 + |b| + |a| |x|_inf)` (a bound to
+    /// `feasibility_tolerance * (1 + |b|)`): the tolerance of the settings plus the rounding of
+    /// `a'x`.
     fn verified_feasible(&self, pb: &Problem, st: &Settings) -> bool {
         let (n, me, mi) = (self.n, self.me, self.mi);
         let ftol = st.feasibility_tolerance;
@@ -956,11 +1009,24 @@ impl Workspace {
         let eq_ok = (0..me).all(|k| {
             self.res[k].abs() <= (ftol * (1.0 + pb.eq_rhs[k].abs()) + (ftol * xs) * self.anorm[k])
         });
+        let rows_ok = (me..me + mi).all(|k| {
+            -self.res[k] <= ftol * (1.0 + pb.ineq_lower[k - me].abs()) + (ftol * xs) * self.anorm[k]
+        });
+        // A bound's residual x_j - l_j has no rounding to allow for (and |x| must not excuse
+        // an x_j that is off by 5.6e41 because x0 is off by 1.8e59).
         let fixed_ok = self
             .fix_idx
             .iter()
-            .all(|&j| self.res[me + mi + j].abs() <= ftol * (1.0 + pb.lower[j].abs() + xs));
-        eq_ok && fixed_ok && self.most_violated(pb, ftol, xs).1 == NOT_IN
+            .all(|&j| self.res[me + mi + j].abs() <= ftol * (1.0 + pb.lower[j].abs()));
+        let lo_ok = self
+            .lo_idx
+            .iter()
+            .all(|&j| -self.res[me + mi + j] <= ftol * (1.0 + pb.lower[j].abs()));
+        let up_ok = self
+            .up_idx
+            .iter()
+            .all(|&j| -self.res[me + mi + n + j] <= ftol * (1.0 + pb.upper[j].abs()));
+        eq_ok && rows_ok && fixed_ok && lo_ok && up_ok
     }
 
     fn run_inner(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> Status {
@@ -1182,7 +1248,7 @@ impl Workspace {
                     return Status::NumericalBreakdown;
                 }
                 self.multipliers_from_d();
-                let gscale = norm_inf(&self.g[..n]);
+                let gscale = self.gradient_scale();
                 let Some(q) = self.pick_release(false, gscale, st) else {
                     break;
                 };
@@ -1543,6 +1609,7 @@ impl Workspace {
             }
             let (nd, ld, t) = (self.nd, self.ld, self.t);
             // d = J' e_s: row n of J.
+            self.masked = false;
             for c in 0..nd {
                 self.d[c] = self.j[c * ld + n];
             }
@@ -1700,7 +1767,7 @@ impl Workspace {
             let bland = degenerate >= DEGENERATE_RUN;
             if stationary {
                 self.multipliers_from_d();
-                let gscale = norm_inf(&self.g[..n]);
+                let gscale = self.gradient_scale();
                 match self.pick_release(bland, gscale, st) {
                     None => {
                         // g, d = J'g and lambda are those of the final x: finish reuses them

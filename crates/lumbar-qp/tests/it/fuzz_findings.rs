@@ -215,9 +215,9 @@ fn an_equality_forcing_x_beyond_1e205_is_a_numerical_breakdown() {
 /// fresh residuals and, if it violates a constraint beyond the feasibility tolerance (plus
 /// the rounding of `a'x`), restarts once from the final working set, whose minimiser is
 /// computed from scratch (a second failure would be a breakdown). The restart ends on the
-/// bound. (The multiplier of the bound is 1e300; next to it the objective cannot see x1 to
-/// better than its rounding, so x1 may end on the row x1 <= 2.98e-4 instead of at 1.5e-5: a
-/// difference of 1.5e3 in an objective of 2.7e305.)
+/// bound. (At first x1 ended on the row x1 <= 2.98e-4, its multiplier, -24, lost next to
+/// the bound's 1e300; since `J'g` leaves out the bounds' entries of g, finding 23, the row is
+/// released and x1 = -c1 / G11 = 1.47e-5.)
 #[test]
 fn a_linear_term_of_1e300_does_not_lose_the_optimum_to_cancellation() {
     let text = r#"{"n": 2, "hessian": [[0.2654059726118138, 0.0], [0.0, 36247096803.815994]],
@@ -232,10 +232,12 @@ fn a_linear_term_of_1e300_does_not_lose_the_optimum_to_cancellation() {
     assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
     let (x, k) = (s.x(), s.kkt());
     assert_eq!(x[0], -272600.68537322833, "{x:?}");
-    assert!(x[1] >= 0.0 && x[1] <= 2.9833e-4, "{x:?}");
-    // the largest row's scale at x: |a| |x| = 425505 * 272600 = 1.2e11
-    assert!(k.primal <= 1e-9 * 1.2e11 && k.dual == 0.0, "{k:?}");
-    assert!(s.working_set().contains(&ConstraintId::Upper(0)));
+    assert!(
+        (x[1] - 531250.0007130438 / 36247096803.815994).abs() < 1e-20,
+        "{x:?}"
+    );
+    assert!(k.primal == 0.0 && k.dual == 0.0, "{k:?}");
+    assert_eq!(s.working_set(), &[ConstraintId::Upper(0)]);
 }
 
 /// fuzz/seeds/qp_solve/breakdown-objective-1e310: G = 1.2e103 I (nearly) and a row forcing
@@ -444,4 +446,34 @@ fn a_member_left_off_its_row_by_cancellation_is_refined() {
         s.working_set(),
         &[ConstraintId::Lower(0), ConstraintId::Inequality(0)]
     );
+}
+
+/// fuzz/seeds/qp_solve/fixed-variable-gradient-2.9e76-leaks: x1 fixed at -0.298 with c1 =
+/// -2.9e76, the other three variables in boxes: a moderate optimum (a vertex of upper bounds),
+/// with the fixed variable's multiplier 2.9e76. Reported `Optimal` at x = (-1.8e59, 5.6e41,
+/// 0, 0), the fixed variable off by 5.6e41.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 5.571712405366817e41, dual: 0.0,
+/// complementarity: 1.6034128998129067e118, stationarity: 6.457428153839578e59 }`.
+///
+/// Root causes: (1) the verification allowed a bound the rounding of `a'x` for rows, 1e-9
+/// |x|_inf, and |x| = 1.8e59 excused x1's 5.6e41; a bound's residual has no rounding and is
+/// now held to `ftol (1 + |b|)`; (2) the minimiser and the steps mixed g1 = 2.9e76 into the
+/// other variables through `J` (rounding 1e-16 |g1| |J| = 1e60), and then the multipliers the
+/// same way (-9e58). `J'g` now leaves out g's entries at the working set's bounds and the
+/// multipliers take them back exactly (+-g_j for bound j): the vertex, with multipliers 0.22,
+/// 2.9e76, 0.28, 0.21 and zero residuals.
+#[test]
+fn a_fixed_variable_with_a_gradient_of_3e76_does_not_leak_into_the_others() {
+    let text = r#"{"n": 4, "hessian": [[0.5182006930114514, 0.14173010422284216, 0.14173010422284216, 0.14173010422284216], [0.14173010422284216, 0.6599307972342936, 0.14173010422284216, 0.2834602084456843], [0.14173010422284216, 0.14173010422284216, 0.6599284028907593, 0.2834590112688609], [0.14173010422284216, 0.2834602084456843, 0.2834590112688609, 0.9433910056799779]], "linear": [0.014154411393289646, -2.8777739824985547e+76, -0.002502474003705417, -4.656612875245797e-10], "bounds": {"lower": [null, -0.29803921622132845, -0.2980573360333486, -0.29803921622132845], "upper": [-0.29803921622132845, -0.29803921622132845, -0.29803921622132845, -4.656612875245797e-10]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let k = s.kkt();
+    assert!(
+        k.primal <= 1e-15 && k.dual == 0.0 && k.stationarity <= 1e-15,
+        "{k:?}"
+    );
+    let x = s.x();
+    assert!(x.iter().all(|&v| (-0.2981..=0.0).contains(&v)), "{x:?}");
+    assert!((s.multipliers().upper[1] / 2.8777739824985547e76 - 1.0).abs() < 1e-15);
 }
