@@ -762,15 +762,25 @@ impl Workspace {
     fn jt_vec(&mut self, use_g: bool) {
         let (nd, ld, t) = (self.nd, self.ld, self.t);
         let v = if use_g { &self.g } else { &self.p };
-        let (lo, hi) = (self.me + self.mi, self.me + self.mi + 2 * self.n);
-        let mut masked = false;
+        let (lo, n) = (self.me + self.mi, self.n);
+        // Only when the largest entry of v is at a bound of the working set can leaving the
+        // bounds' entries out matter (otherwise their rounding is below that of the rest).
+        let mut gb = 0.0_f64;
         for &k in &self.w[..t] {
-            if (lo..hi).contains(&k) {
-                if !masked {
-                    self.hh[..nd].copy_from_slice(&v[..nd]);
-                    masked = true;
+            // bounds are the internal indices lo..lo + 2n (lower, then upper)
+            let j = k.wrapping_sub(lo);
+            if j < 2 * n {
+                gb = gb.max(v[if j < n { j } else { j - n }].abs());
+            }
+        }
+        let masked = gb > 0.0 && gb >= norm_inf(&v[..n]);
+        if masked {
+            self.hh[..nd].copy_from_slice(&v[..nd]);
+            for &k in &self.w[..t] {
+                let j = k.wrapping_sub(lo);
+                if j < 2 * n {
+                    self.hh[if j < n { j } else { j - n }] = 0.0;
                 }
-                self.hh[(k - lo) % self.n] = 0.0;
             }
         }
         self.masked = masked;
@@ -805,11 +815,11 @@ impl Workspace {
             // the bounds' own entries of g, left out of d by `jt_vec`
             let (lo, n) = (self.me + self.mi, self.n);
             for i in 0..t {
-                let k = self.w[i];
-                if (lo..lo + n).contains(&k) {
-                    self.lam[i] += self.g[k - lo];
-                } else if (lo + n..lo + 2 * n).contains(&k) {
-                    self.lam[i] -= self.g[k - lo - n];
+                let j = self.w[i].wrapping_sub(lo);
+                if j < n {
+                    self.lam[i] += self.g[j];
+                } else if j < 2 * n {
+                    self.lam[i] -= self.g[j - n];
                 }
             }
         }
@@ -1489,18 +1499,27 @@ impl Workspace {
         };
         let p = &self.p[..n];
         kernels::matvec_by_col(&pb.ineq_by_var, p, &mut self.ap[me..me + mi]);
-        for k in me..me + mi {
-            if self.pos[k] != NOT_IN {
-                continue;
+        if phase1 {
+            for k in me..me + mi {
+                if self.pos[k] != NOT_IN {
+                    continue;
+                }
+                let e = self.elastic[k];
+                consider(
+                    k,
+                    self.ap[k] + ps * e,
+                    self.res[k] + s * e,
+                    self.anorm[k],
+                    self.skip[k],
+                );
             }
-            let e = self.elastic[k];
-            consider(
-                k,
-                self.ap[k] + ps * e,
-                self.res[k] + s * e,
-                self.anorm[k],
-                self.skip[k],
-            );
+        } else {
+            for k in me..me + mi {
+                if self.pos[k] != NOT_IN {
+                    continue;
+                }
+                consider(k, self.ap[k], self.res[k], self.anorm[k], self.skip[k]);
+            }
         }
         for &j in &self.lo_idx {
             let k = me + mi + j;
