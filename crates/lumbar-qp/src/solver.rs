@@ -1372,10 +1372,11 @@ impl Workspace {
             check(me + i, r, b, an);
         }
         for &j in &self.lo_idx {
-            check(me + mi + j, self.res[me + mi + j], pb.lower[j], 1.0);
+            // a bound's residual has no rounding to allow for: no |x| term (an = 0)
+            check(me + mi + j, self.res[me + mi + j], pb.lower[j], 0.0);
         }
         for &j in &self.up_idx {
-            check(me + mi + n + j, self.res[me + mi + n + j], pb.upper[j], 1.0);
+            check(me + mi + n + j, self.res[me + mi + n + j], pb.upper[j], 0.0);
         }
         (worst, worst_k)
     }
@@ -1414,14 +1415,23 @@ impl Workspace {
                 worst_k = me + i;
             }
         }
-        // Bound residuals straight from x (exact, and again no branch on membership).
+        // Bound residuals straight from x (exact, and again no branch on membership). Exact,
+        // so no |x| term in the threshold: a bound of 1.3e-8 beside |x| = 3e7 is still seen
+        // (members are snapped onto their bound first, so that x + tau z's rounding in x_j
+        // does not count as a violation).
+        for &j in &self.lo_idx {
+            if self.pos[me + mi + j] != NOT_IN {
+                self.x[j] = pb.lower[j];
+            }
+        }
+        for &j in &self.up_idx {
+            if self.pos[me + mi + n + j] != NOT_IN {
+                self.x[j] = pb.upper[j];
+            }
+        }
         let x = &self.x[..n];
         let mut check = |k: usize, r: f64, b: f64| {
-            let score = if r < -rel * (1.0 + b.abs() + xs) {
-                -r
-            } else {
-                0.0
-            };
+            let score = if r < -rel * (1.0 + b.abs()) { -r } else { 0.0 };
             if score > worst {
                 worst = score;
                 worst_k = k;

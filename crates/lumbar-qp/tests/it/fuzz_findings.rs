@@ -477,3 +477,25 @@ fn a_fixed_variable_with_a_gradient_of_3e76_does_not_leak_into_the_others() {
     assert!(x.iter().all(|&v| (-0.2981..=0.0).contains(&v)), "{x:?}");
     assert!((s.multipliers().upper[1] / 2.8777739824985547e76 - 1.0).abs() < 1e-15);
 }
+
+/// fuzz/seeds/qp_solve/bound-1e-8-beside-x-3e7: G diagonal about 4.7e-10, c0 = 0.016 (so
+/// x0* = -3.4e7) and the bound x1 >= 1.3e-8 that the unconstrained minimiser (x1 = 0)
+/// violates. Reported `NumericalBreakdown`.
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// Root cause: the crash allowed every constraint a rounding term of 1e-12 |x|_inf (3.4e-5
+/// here) and so never added the bound; the verification (finding 23: bounds have no
+/// rounding) rejected the point, refinement and restart computed the same, and the answer was
+/// a breakdown (before the verification: `Optimal` with the bound violated by 1.3e-8, 13
+/// times the tolerance). The crash now tests bounds without the |x| term, snapping members
+/// onto their bounds so that rounding in x_j is not read as a violation.
+#[test]
+fn a_bound_of_1e_8_beside_x_of_3e7_is_not_left_violated() {
+    let text = r#"{"n": 4, "hessian": [[4.656612877414201e-10, 0.0, -2.168404346990493e-19, 0.0], [0.0, 4.656612875245797e-10, 0.0, 0.0], [-2.168404346990493e-19, 0.0, 4.656612877414201e-10, 0.0], [0.0, 0.0, 0.0, 3.2474434595687916e-05]], "linear": [0.01562499954161467, 0.0, -8.894130591719472e-08, -0.0], "bounds": {"lower": [null, 1.3038516050688231e-08, null, null], "upper": [null, null, null, null]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert_eq!(s.x()[1], 1.3038516050688231e-8);
+    assert_eq!(s.working_set(), &[ConstraintId::Lower(1)]);
+    assert!(s.kkt().primal == 0.0, "{:?}", s.kkt());
+}
