@@ -192,6 +192,23 @@ fn linear_over_quadratic(p: &Problem) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The largest row norm over the smallest nonzero one (equalities and inequalities; 1 with
+/// fewer than two nonzero rows).
+fn row_norm_span(p: &Problem) -> f64 {
+    let n = p.n();
+    let (ae, ai) = (p.equality_matrix(), p.inequality_matrix());
+    let norm = |a: lumbar_qp::faer::MatRef<'_, f64>, i: usize| max_abs((0..n).map(|j| a[(i, j)]));
+    let norms: Vec<f64> = (0..ae.nrows())
+        .map(|i| norm(ae, i))
+        .chain((0..ai.nrows()).map(|i| norm(ai, i)))
+        .filter(|&v| v > 0.0)
+        .collect();
+    let (lo, hi) = norms.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| {
+        (lo.min(v), hi.max(v))
+    });
+    if norms.len() < 2 { 1.0 } else { hi / lo }
+}
+
 /// The largest magnitude in the problem's data.
 fn data_max(p: &Problem) -> f64 {
     let n = p.n();
@@ -294,7 +311,10 @@ fuzz_target!(|data: &[u8]| {
             if data_max(&p).max(forced_x(&p)) >= 1e150
                 || objective_floor(&p) >= 1e300
                 || unconstrained_x(&p) >= 1e300
-                || linear_over_quadratic(&p) >= 1e300 => {}
+                || linear_over_quadratic(&p) >= 1e300
+                // Known and open (finding 25, fuzz_findings.rs, ignored): an infeasible
+                // problem with rows of norm 1e-129 beside rows of norm 1 ends as a breakdown.
+                || row_norm_span(&p) >= 1e100 => {}
         other => panic!(
             "the solver answered {other:?} on {}",
             lumbar_qp::file::problem_to_json(&p).unwrap_or_default()

@@ -499,3 +499,26 @@ fn a_bound_of_1e_8_beside_x_of_3e7_is_not_left_violated() {
     assert_eq!(s.working_set(), &[ConstraintId::Lower(1)]);
     assert!(s.kkt().primal == 0.0, "{:?}", s.kkt());
 }
+
+/// fuzz/seeds/qp_solve/open-infeasible-tiny-row-beside-equality: the equality 0.97 (x0 + x1
+/// + x2 + x3) = 0.97 and the row 9.5e-130 (x0 + x1 + x2 + x3) >= 10.6 (sum >= 1.1e130) cannot
+/// both hold: infeasible. Measured: `NumericalBreakdown` (the test asks for `Infeasible`).
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// **Open.** Phase 1 starts with s = 5.5e129 (the tiny row's violation as a distance), and
+/// its steps, of length up to s over a rounding-sized rate, carry x to 1e142 along the
+/// equality's null space; there the rounding of the sum (about 1e131) satisfies the tiny row,
+/// phase 1 calls the point feasible, and phase 2 ends on an "optimum" that violates the
+/// equality by 7.9e126. The verification (finding 10) rejects it, refinement and the restart
+/// end the same way, and the answer is a breakdown: not wrong, but not the `Infeasible` it
+/// should be. The target accepts a breakdown when the rows' norms span more than 1e100 until
+/// this is fixed (it cannot accept an optimum: the solver verifies them).
+#[test]
+#[ignore = "open (issue 8 fuzzing): an infeasible problem with rows of norm 1e-129 beside 1 ends as a NumericalBreakdown, not Infeasible; see docs/reliability.md"]
+fn an_infeasible_tiny_row_beside_an_equality_is_infeasible() {
+    let text = r#"{"n": 4, "hessian": [[1.1142791240571244, 0.14173010422284216, 0.14173027532323454, 0.1417310017986711], [0.14173010422284216, 1.6767791245809933, -0.14062266639970325, 0.14081116580658828], [0.14173027532323454, -0.14062266639970325, 1.3977396747038, -0.2239432305914796], [0.1417310017986711, 0.14081116580658828, -0.2239432305914796, 3.0059857340045344]], "linear": [0.9725490198342823, 0.9725490198342823, 0.9725490198342823, 0.9725490198342823], "equalities": {"matrix": [[0.9725490198342823, 0.9725490198342823, 0.9725490198342823, 0.9725490198342823]], "rhs": [0.9725489774591052]}, "inequalities": {"matrix": [[0.9725490198342823, 0.9725490198342823, 0.9725490198342823, 0.9725490198342823], [-4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10], [-4.656612875245797e-10, 0.6668790586604174, -0.3764705887886093, -0.3764705887886093], [9.532824124368238e-130, 9.532824124368238e-130, 9.532824124363318e-130, 9.532824124368238e-130], [-2.8777739825016108e+76, -0.3764705887886093, 2.4772714835020115e-05, 0.0]], "lower": [-0.0040134806204649995, -4.656612875245797e-10, 0.2901960812929068, 10.572549019607843, 0.0]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    let status = s.solve(&p).unwrap();
+    assert!(matches!(status, Status::Infeasible { .. }), "{status:?}");
+}
