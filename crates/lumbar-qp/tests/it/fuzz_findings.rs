@@ -522,3 +522,22 @@ fn an_infeasible_tiny_row_beside_an_equality_is_infeasible() {
     let status = s.solve(&p).unwrap();
     assert!(matches!(status, Status::Infeasible { .. }), "{status:?}");
 }
+
+/// fuzz/seeds/qp_solve/open-infeasible-nearly-parallel-equalities: two equalities whose
+/// normals agree to 1e-7 (439.2 sum(x) = 439.2 and -541.18 x0 - 541.18 (x1 + ... + x5) =
+/// 439.2) force x0 = -1.6e7, against x0 >= 439: infeasible. Measured: `NumericalBreakdown`
+/// (the test asks for `Infeasible`).
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// **Open**, found by the run after finding 25, not analysed in the time: the equalities are
+/// independent to the dependency tolerance (1e-11) but amplify rounding by 1e7, and an optimum
+/// that fails the verification, refinement and restart is a breakdown.
+#[test]
+#[ignore = "open (issue 8 fuzzing): an infeasible problem with nearly parallel equalities ends as a NumericalBreakdown, not Infeasible; see docs/reliability.md"]
+fn an_infeasible_problem_with_nearly_parallel_equalities_is_infeasible() {
+    let text = r#"{"n": 6, "hessian": [[4983.1381799443425, -3.287020853879999e-05, -3.287020853879999e-05, -3.287020853879999e-05, -3.287020853879999e-05, 0.0], [-3.287020853879999e-05, 0.43921568637720637, 4.3368086939809856e-13, 4.3368086939809856e-13, -3.28839174079221e-05, 0.0], [-3.287020853879999e-05, 4.3368086939809856e-13, 0.4392156863774232, 6.505213040971478e-13, -6.57541259467221e-05, -3.287731396616421e-05], [-3.287020853879999e-05, 4.3368086939809856e-13, 6.505213040971478e-13, 0.43921568637764, -0.00010213391383468011, -6.57475225049642e-05], [-3.287020853879999e-05, -3.28839174079221e-05, -6.57541259467221e-05, -0.00010213391383468011, 16073.509810701149, 10498.963414598311], [0.0, 0.0, -3.287731396616421e-05, -6.57475225049642e-05, 10498.963414598311, 394526.00529484067]], "linear": [439.2156863767727, 439.2156863767727, 439.2156863767727, 439.2156863767727, 439.2156863767727, 439.2156863767727], "equalities": {"matrix": [[439.2156863767727, 439.2156863767727, 439.2156863767727, 439.2156863767727, 439.2156863767727, 439.2156863767727], [-541.1765317158664, -541.1764711798991, -541.1764711798991, -541.1764711798991, -541.1764711798991, -541.1764711798991]], "rhs": [439.2156863767727, 439.2157469127401]}, "inequalities": {"matrix": [[70.58823531055275, 70.58823531055275, 8.088274396997074, -0.0, -0.0, -0.0], [-0.0, -0.0, -0.0, -0.0, -0.0, -0.0]], "lower": [-0.0, -0.0]}, "bounds": {"lower": [439.2156863767727, null, null, -0.0, -0.0, -0.0], "upper": [null, null, -0.0, -0.0, -0.0, -0.0]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    let status = s.solve(&p).unwrap();
+    assert!(matches!(status, Status::Infeasible { .. }), "{status:?}");
+}
