@@ -258,10 +258,19 @@ fuzz_target!(|data: &[u8]| {
                     .flat_map(|i| (0..n).map(move |j| ae[(i, j)]))
                     .chain((0..ai.nrows()).flat_map(|i| (0..n).map(move |j| ai[(i, j)]))),
             );
+            // Finite bounds are right-hand sides too (found by this target: variables fixed
+            // at 5.1e25, one ulp off, are a violation of 2.6e10 beside a bmax of 0).
             let bmax = max_abs(
                 (0..p.n_equalities())
                     .map(|i| p.equality_rhs()[i])
-                    .chain((0..p.n_inequalities()).map(|i| p.inequality_lower()[i])),
+                    .chain((0..p.n_inequalities()).map(|i| p.inequality_lower()[i]))
+                    .chain(
+                        p.lower_bounds()
+                            .iter()
+                            .chain(p.upper_bounds())
+                            .copied()
+                            .filter(|b| b.is_finite()),
+                    ),
             );
             let cmax = max_abs((0..n).map(|i| p.linear()[i]));
             let m = solver.multipliers();

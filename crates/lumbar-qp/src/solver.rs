@@ -1858,6 +1858,11 @@ impl Workspace {
             // ended in phase 1: report x only
             self.nd = n;
         }
+        // A fixed variable is its bound, exactly (x = J1 R^-T b can be an ulp off, which for
+        // a bound of 5e25 is a violation of 2.6e10).
+        for &j in &self.fix_idx {
+            self.x[j] = pb.lower[j];
+        }
         self.residuals(pb);
         if !self.lam_current {
             self.gradient(pb);

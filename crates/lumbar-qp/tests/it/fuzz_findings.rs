@@ -500,9 +500,9 @@ fn a_bound_of_1e_8_beside_x_of_3e7_is_not_left_violated() {
     assert!(s.kkt().primal == 0.0, "{:?}", s.kkt());
 }
 
-/// fuzz/seeds/qp_solve/open-infeasible-tiny-row-beside-equality: the equality 0.97 (x0 + x1
-/// + x2 + x3) = 0.97 and the row 9.5e-130 (x0 + x1 + x2 + x3) >= 10.6 (sum >= 1.1e130) cannot
-/// both hold: infeasible. Measured: `NumericalBreakdown` (the test asks for `Infeasible`).
+/// fuzz/seeds/qp_solve/open-infeasible-tiny-row-beside-equality: the equality 0.97 sum(x) =
+/// 0.97 and the row 9.5e-130 sum(x) >= 10.6 (sum(x) >= 1.1e130) cannot both hold:
+/// infeasible. Measured: `NumericalBreakdown` (the test asks for `Infeasible`).
 /// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
 ///
 /// **Open.** Phase 1 starts with s = 5.5e129 (the tiny row's violation as a distance), and
@@ -540,4 +540,47 @@ fn an_infeasible_problem_with_nearly_parallel_equalities_is_infeasible() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     let status = s.solve(&p).unwrap();
     assert!(matches!(status, Status::Infeasible { .. }), "{status:?}");
+}
+
+/// fuzz/seeds/qp_solve/fixed-at-5e25-one-ulp-off (the 600 s run): x1, x2, x3 fixed at 5.1e25,
+/// x0 in [0.54, 5.1e25]. Reported `Optimal` with x3 one ulp above its value: a violation of
+/// 2.6e10, which the target measured against 1e-6 (1 + 0), its bounds not being counted among
+/// the right-hand sides. Both halves are fixed: the target counts finite bounds in `bmax`, and
+/// the solver reports a fixed variable as its bound exactly.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 25769803776.0, dual: 0.0,
+/// complementarity: 9.06850547653686e36, stationarity: 12884901887.74853 }`.
+#[test]
+fn variables_fixed_at_5e25_are_reported_at_their_bounds_exactly() {
+    let text = r#"{"n": 4, "hessian": [[0.396401384777122, 0.01993086330670001, -0.1395155787565923, -0.13951557145940596], [0.01993086330670001, 0.4163323154022367, -0.2790316214433325, -0.27903161414612154], [-0.1395155787565923, -0.2790316214433325, 3.306297681932904, 2.9298270420639883], [-0.13951557145940596, -0.27903161414612154, 2.9298270420639883, 4.282906576766855]], "linear": [-0.2514705887304016, -0.3764705887886093, 0.0, 0.0], "bounds": {"lower": [0.5411929858574611, 5.142912663207646e+25, 5.142912663207646e+25, 5.142912663207646e+25], "upper": [5.142912663207646e+25, 5.142912663207646e+25, 5.142912663207646e+25, 5.142912663207646e+25]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let x = s.x();
+    assert!(
+        x.iter().skip(1).all(|&v| v == 5.142912663207646e25),
+        "{x:?}"
+    );
+    assert_eq!(s.kkt().primal, 0.0);
+    // g0 = 0.396 x0 + (0.0199 - 0.1395 - 0.1395) 5.14e25 - 0.25 = 0: x0 = 3.36e25
+    assert!((x[0] / 3.361567839466013e25 - 1.0).abs() < 1e-12, "{x:?}");
+}
+
+/// fuzz/seeds/qp_solve/open-stationarity-hessian-pivot-3e-13 (the 600 s run): G with G00 =
+/// 8.7e-14 beside entries of 0.3 (condition about 1e13), one equality and three rows.
+/// Reported `Optimal` with a stationarity residual of 5.3e-5 where the target allows 1.4e-5
+/// (1e-6 of the scale 5.5 plus the multipliers' 11.3 x 0.74).
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 7.006237812134941e-10, dual: 0.0,
+/// complementarity: 0.0, stationarity: 5.3237668359074064e-5 }`.
+///
+/// **Open.** The rounding to expect at condition 1e13 is of this size; an iterative refinement
+/// of the step (not only of feasibility, as now) might recover it. Not attempted in the time.
+#[test]
+#[ignore = "open (issue 8 fuzzing): on G with a pivot 3e-13 of its diagonal the stationarity residual is 4x the target's tolerance; see docs/reliability.md"]
+fn a_hessian_with_a_pivot_of_3e_13_gives_a_stationary_optimum() {
+    let text = r#"{"n": 3, "hessian": [[8.661127378923306e-14, -1.1541095456216313e-07, -1.1079451638515833e-07], [-1.1541095456216313e-07, 0.295517109657757, 0.28936562944766486], [-1.1079451638515833e-07, 0.28936562944766486, 0.2834602084456984]], "linear": [0.7058823531055275, 0.705877346315364, 0.7372549021324398], "equalities": {"matrix": [[0.7372549021324398, 0.7397268259617159, 0.7372549021324398]], "rhs": [0.7372549021324398]}, "inequalities": {"matrix": [[0.7058823549681726, 0.7372549021324398, 0.7372549021324398], [0.7372549021324398, 0.7372549021324398, -1.926813275519206e-05], [0.0, 0.0, -0.39215686330206545]], "lower": [0.7372549021324398, 0.019317626496459184, -0.39215686330206545]}, "bounds": {"lower": [-0.39215686330206545, null, null], "upper": [null, null, null]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let k = s.kkt();
+    assert!(k.stationarity <= 1e-6 * (5.5 + 0.74 * 11.3), "{k:?}");
 }
