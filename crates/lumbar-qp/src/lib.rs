@@ -113,7 +113,14 @@
 //! * **Cancellation.** A crash move that cancels most of `x` (a tiny or nearly singular `G`
 //!   puts the first minimiser far away) leaves `x` and the residuals updated along it with
 //!   rounding of the size of the move; the point and the residuals are then recomputed from
-//!   scratch.
+//!   scratch. A first minimiser that overflows is replaced by the working set's point of
+//!   least G-norm.
+//! * **Scale.** A `G` whose largest diagonal entry is outside [2^-40, 2^40] is factorised as
+//!   `sG`, `s` a power of 4 (exact; the multipliers are divided by `s`); a gradient whose `J'g`
+//!   would overflow is scaled down by a power of 2 and phase 2 stretches its step to match;
+//!   the entries of `g` at bounds in the working set are kept out of `J'g` (when the largest
+//!   entry sits at one) and go to those bounds' multipliers exactly. A dependency test that
+//!   overflows makes the solve a [`Status::NumericalBreakdown`].
 //! * **Degeneracy and cycling.** Blocking constraints are always independent of the working
 //!   set in exact arithmetic; numerically each addition is checked and a dependent candidate
 //!   is skipped for that step. After a run of zero-length steps the selection of the
