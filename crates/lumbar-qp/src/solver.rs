@@ -1264,14 +1264,10 @@ impl Workspace {
                 };
                 self.release(pb, q);
                 self.iterations += 1;
-                self.eqp_point(pb, true);
-                if !self.x[..n].iter().all(|v| v.is_finite()) {
-                    self.x.fill(0.0);
+                let Some(found) = self.crash_recompute(pb) else {
                     return Status::NumericalBreakdown;
-                }
-                self.residuals(pb);
-                let xs = norm_inf(&self.x[..n]);
-                (worst, worst_k) = self.most_violated(pb, CRASH_TINY, xs);
+                };
+                (worst, worst_k) = found;
                 if worst_k != NOT_IN && worst < best {
                     best = worst;
                     self.x_save[..n].copy_from_slice(&self.x[..n]);
@@ -1299,14 +1295,10 @@ impl Workspace {
                 // The move cancelled most of x (a nearly singular or tiny G puts the previous
                 // minimiser far away): x + tau z and the residuals updated by tau a'z carry
                 // rounding of the size of the move, not of x. Recompute both from scratch.
-                self.eqp_point(pb, true);
-                if !self.x[..n].iter().all(|v| v.is_finite()) {
-                    self.x.fill(0.0);
+                let Some(found) = self.crash_recompute(pb) else {
                     return Status::NumericalBreakdown;
-                }
-                self.residuals(pb);
-                let xs = norm_inf(&self.x[..n]);
-                (worst, worst_k) = self.most_violated(pb, CRASH_TINY, xs);
+                };
+                (worst, worst_k) = found;
             }
             if worst_k != NOT_IN && worst < best {
                 best = worst;
@@ -1342,6 +1334,20 @@ impl Workspace {
         }
         self.factor_ok = status == Status::Optimal && self.ld == n;
         status
+    }
+
+    /// The crash's minimiser on the working set and its residuals computed from scratch, and
+    /// the most violated constraint there; `None` (x zeroed) if the minimiser overflows.
+    fn crash_recompute(&mut self, pb: &Problem) -> Option<(f64, usize)> {
+        let n = self.n;
+        self.eqp_point(pb, true);
+        if !self.x[..n].iter().all(|v| v.is_finite()) {
+            self.x.fill(0.0);
+            return None;
+        }
+        self.residuals(pb);
+        let xs = norm_inf(&self.x[..n]);
+        Some(self.most_violated(pb, CRASH_TINY, xs))
     }
 
     /// The most violated inequality-like row off the working set, beyond the feasibility
