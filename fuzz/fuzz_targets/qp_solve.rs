@@ -8,6 +8,20 @@ use libfuzzer_sys::fuzz_target;
 use lumbar_qp::faer::{Col, Mat};
 use lumbar_qp::{ActiveSetSolver, Problem, Settings, Status};
 
+/// `m` rows of `n` coefficients and their right-hand sides, drawn row by row (each row's
+/// coefficients, then its right-hand side: the byte order the corpus was grown with).
+fn rows(u: &mut Unstructured<'_>, m: usize, n: usize, range: f64) -> Result<(Mat<f64>, Col<f64>)> {
+    let mut a = Mat::<f64>::zeros(m, n);
+    let mut b = Col::<f64>::zeros(m);
+    for i in 0..m {
+        for j in 0..n {
+            a[(i, j)] = lumbar_fuzz::number(u, range)?;
+        }
+        b[i] = lumbar_fuzz::number(u, range)?;
+    }
+    Ok((a, b))
+}
+
 fn problem(u: &mut Unstructured<'_>) -> Result<Option<Problem>> {
     let n = u.int_in_range(1usize..=6)?;
     let range = [1.0, 1e3, 1e6][u.int_in_range(0usize..=2)?];
@@ -50,14 +64,7 @@ fn problem(u: &mut Unstructured<'_>) -> Result<Option<Problem>> {
     };
     let me = u.int_in_range(0usize..=2)?;
     if me > 0 {
-        let mut a = Mat::<f64>::zeros(me, n);
-        let mut b = Col::<f64>::zeros(me);
-        for i in 0..me {
-            for j in 0..n {
-                a[(i, j)] = lumbar_fuzz::number(u, range)?;
-            }
-            b[i] = lumbar_fuzz::number(u, range)?;
-        }
+        let (a, b) = rows(u, me, n, range)?;
         let Ok(q) = p.with_equalities(a.as_ref(), b.as_ref()) else {
             return Ok(None);
         };
@@ -65,14 +72,7 @@ fn problem(u: &mut Unstructured<'_>) -> Result<Option<Problem>> {
     }
     let mi = u.int_in_range(0usize..=6)?;
     if mi > 0 {
-        let mut a = Mat::<f64>::zeros(mi, n);
-        let mut b = Col::<f64>::zeros(mi);
-        for i in 0..mi {
-            for j in 0..n {
-                a[(i, j)] = lumbar_fuzz::number(u, range)?;
-            }
-            b[i] = lumbar_fuzz::number(u, range)?;
-        }
+        let (a, b) = rows(u, mi, n, range)?;
         let Ok(q) = p.with_inequalities(a.as_ref(), b.as_ref()) else {
             return Ok(None);
         };

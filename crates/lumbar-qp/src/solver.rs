@@ -922,17 +922,22 @@ impl Workspace {
             self.kkt = Kkt::default();
             self.working_set.clear();
             self.conflicting.clear();
-            for v in [
-                &mut self.mult_eq,
-                &mut self.mult_ineq,
-                &mut self.mult_lo,
-                &mut self.mult_up,
-            ] {
-                v.fill(0.0);
-            }
+            self.clear_multipliers();
             return Status::NumericalBreakdown;
         }
         status
+    }
+
+    /// Every multiplier to zero.
+    fn clear_multipliers(&mut self) {
+        for v in [
+            &mut self.mult_eq,
+            &mut self.mult_ineq,
+            &mut self.mult_lo,
+            &mut self.mult_up,
+        ] {
+            v.fill(0.0);
+        }
     }
 
     /// Whether the optimum just found is feasible (`verified_feasible`), after up to two steps
@@ -954,14 +959,7 @@ impl Workspace {
                 return false;
             }
             self.working_set.clear();
-            for v in [
-                &mut self.mult_eq,
-                &mut self.mult_ineq,
-                &mut self.mult_lo,
-                &mut self.mult_up,
-            ] {
-                v.fill(0.0);
-            }
+            self.clear_multipliers();
             self.lam_current = false;
             self.finish(pb, true);
             if ok(self) {
