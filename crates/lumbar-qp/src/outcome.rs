@@ -11,6 +11,12 @@ use crate::problem::ConstraintId;
 /// * `dual`: largest negative multiplier of an inequality or bound, `max (-lambda)+`;
 /// * `complementarity`: largest `|lambda_i (a_i'x - b_i)|` over inequalities and bounds;
 /// * `stationarity`: `|Gx + c - A_E'l_E - A_I'l_I - l_lower + l_upper|_inf` (thesis D.4).
+///
+/// The solver reports an optimum only if, with `|.|` the largest magnitude of each (`b` the
+/// right-hand sides and finite bounds, `l` the multipliers) and
+/// `s = 1 + |c| + |b| + (1 + |G| + |A|) |x|`: `dual <= 1e-6 (1 + |l|)`,
+/// `stationarity <= 1e-6 (s + max(1, |A|) |l|)` and `complementarity <= 1e-6 s (1 + |l|)`
+/// (and `primal` within the feasibility tolerance, row by row).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Kkt {
     /// Largest constraint violation.

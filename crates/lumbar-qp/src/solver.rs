@@ -23,7 +23,11 @@ pub enum Phase {
 /// The result of a solve, without data (read the data from the solver). `Copy`, no allocation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Status {
-    /// `x` is optimal: feasible and Kuhn-Tucker conditions satisfied to tolerance.
+    /// `x` is optimal: feasible and Kuhn-Tucker conditions satisfied to tolerance. Every
+    /// optimum is verified from fresh residuals before it is reported: feasible to
+    /// `feasibility_tolerance` (row by row, rounding of `a'x` allowed for), and the
+    /// multipliers' signs, stationarity and complementarity within 1e-6 of the data's scale
+    /// ([`Kkt`] gives the scales).
     Optimal,
     /// No point satisfies all constraints. [`ActiveSetSolver::conflicting`] names a set of
     /// constraints that cannot hold together; `violation` is the largest violation at the
@@ -46,9 +50,10 @@ pub enum Status {
         /// The phase the solver was in (in phase 1 the iterate is not feasible).
         phase: Phase,
     },
-    /// Rounding produced a non-finite number, or an optimum that still violated a constraint
-    /// beyond the feasibility tolerance after a restart from its working set (a hopelessly
-    /// ill-conditioned or badly scaled problem); no iterate is reported.
+    /// Rounding produced a non-finite number, or an optimum that still failed its
+    /// verification (see [`Status::Optimal`]) after iterative refinement and a restart from
+    /// its working set (a hopelessly ill-conditioned or badly scaled problem); no iterate is
+    /// reported.
     NumericalBreakdown,
 }
 
@@ -86,6 +91,9 @@ const CANCELLATION: f64 = 1e3;
 /// A normal's part outside the span of the working set, relative to `|J'a|`, below this is
 /// rounding (about 50 ulps): the constraint is dependent whatever the dependency tolerance.
 const DEPENDENT_ROUNDING: f64 = 1e-14;
+/// An optimum's Kuhn-Tucker residuals (dual, stationarity, complementarity) are accepted up
+/// to this relative to the data's scale (`kkt_verified`).
+const KKT_VERIFY: f64 = 1e-6;
 /// Zero-length steps in a row before the anti-cycling (Bland) rule takes over.
 const DEGENERATE_RUN: usize = 3;
 /// Residuals are recomputed from scratch (not updated) every this many iterations.
@@ -949,6 +957,7 @@ impl Workspace {
         let ok = |ws: &Self| {
             (ws.kkt.primal <= st.feasibility_tolerance || ws.verified_feasible(pb, st))
                 && ws.members_active(pb, st)
+                && ws.kkt_verified(pb)
         };
         if ok(self) {
             return true;
@@ -965,8 +974,49 @@ impl Workspace {
             if ok(self) {
                 return true;
             }
+            if self.least_squares_multipliers(pb) {
+                self.working_set.clear();
+                self.clear_multipliers();
+                self.finish(pb, true);
+                if ok(self) {
+                    return true;
+                }
+            }
         }
         false
+    }
+
+    /// The multipliers that fit `Gx + c = N lam` best, in the least-squares sense, on the
+    /// members' own normals `N` (faer's column-pivoted QR; allocates, but only an optimum
+    /// that failed its verification comes here): `R^-1 J1'g` goes through `J = L^-T Q`,
+    /// whose rounding grows with G's condition (G's pivots 3e-13 of its diagonal left a
+    /// stationarity residual of 5e-5 that no refinement of `x` removed). Leaves `g` and
+    /// `lam` current for `finish`; false (nothing changed) if there is nothing to fit or the
+    /// fit is not finite.
+    fn least_squares_multipliers(&mut self, pb: &Problem) -> bool {
+        use faer::linalg::solvers::SolveLstsq;
+        let (n, t) = (self.n, self.t);
+        if t == 0 || t > n {
+            return false;
+        }
+        self.gradient(pb);
+        let mut e = vec![0.0; n];
+        let normals = faer::Mat::<f64>::from_fn(n, t, |i, c| {
+            e.fill(0.0);
+            e[i] = 1.0;
+            self.normal_dot(pb, self.w[c], &e)
+        });
+        let g = faer::Mat::<f64>::from_fn(n, 1, |i, _| self.g[i]);
+        let lam = normals.col_piv_qr().solve_lstsq(&g);
+        if !(0..t).all(|c| lam[(c, 0)].is_finite()) {
+            self.lam_current = false;
+            return false;
+        }
+        for c in 0..t {
+            self.lam[c] = lam[(c, 0)];
+        }
+        self.lam_current = true;
+        true
     }
 
     /// Whether every member of the working set is active at `x` (residuals fresh) to the
@@ -990,8 +1040,47 @@ impl Workspace {
         })
     }
 
+    /// Whether the multipliers' signs, stationarity and complementarity (`finish`'s `kkt`,
+    /// from fresh residuals) are within `KKT_VERIFY` of the data's scale: dual against
+    /// `1 + |l|`, stationarity against `1 + |c| + |b| + (1 + |G| + |A|) |x| + max(1, |A|) |l|`,
+    /// complementarity against `(1 + |c| + |b| + (1 + |G| + |A|) |x|) (1 + |l|)` (largest
+    /// magnitudes; `b` includes finite bounds). A point that passes with `|c|` for the whole
+    /// scale (the common case) is not scanned further.
+    fn kkt_verified(&self, pb: &Problem) -> bool {
+        let k = &self.kkt;
+        let cmax = norm_inf(&pb.linear);
+        if k.dual <= KKT_VERIFY
+            && k.stationarity <= KKT_VERIFY * (1.0 + cmax)
+            && k.complementarity <= KKT_VERIFY * (1.0 + cmax)
+        {
+            return true;
+        }
+        let finite = |v: &[f64]| {
+            v.iter()
+                .filter(|b| b.is_finite())
+                .fold(0.0_f64, |a, b| a.max(b.abs()))
+        };
+        let gmax = norm_inf(&pb.hessian);
+        let amax = norm_inf(&pb.eq_normals).max(norm_inf(&pb.ineq_normals));
+        let bmax = norm_inf(&pb.eq_rhs)
+            .max(norm_inf(&pb.ineq_lower))
+            .max(finite(&pb.lower))
+            .max(finite(&pb.upper));
+        let lmax = [&self.mult_eq, &self.mult_ineq, &self.mult_lo, &self.mult_up]
+            .iter()
+            .fold(0.0_f64, |a, v| a.max(norm_inf(v)));
+        let xmax = norm_inf(&self.x[..self.n]);
+        let scale = 1.0 + (gmax + amax) * xmax + bmax + cmax + xmax;
+        k.dual <= KKT_VERIFY * (1.0 + lmax)
+            && k.stationarity <= KKT_VERIFY * (scale + amax.max(1.0) * lmax)
+            && k.complementarity <= KKT_VERIFY * scale * (1.0 + lmax)
+    }
+
     /// One step of iterative refinement of `x` on the working set (phase 2's factorisation):
-    /// `x += J1 R^-T (b_W - N'x)`, the least G-norm correction that makes the members active.
+    /// `x += J1 R^-T (b_W - N'x)`, the least G-norm correction that makes the members active,
+    /// then `x -= J2 J2' (Gx + c)`, the Newton step to the minimiser on their intersection
+    /// (it leaves `N'x` as it is): a point 1e-13 from a vertex of a G of norm 1e12 is a
+    /// stationarity residual of 1e-2.
     fn refine(&mut self, pb: &Problem) {
         let (n, t, ld) = (self.n, self.t, self.ld);
         for i in 0..t {
@@ -1002,6 +1091,15 @@ impl Workspace {
         }
         for c in 0..t {
             let coef = self.lam[c];
+            axpy(coef, &self.j[c * ld..c * ld + n], &mut self.x[..n]);
+        }
+        if self.gradient_in_j(pb).is_none() {
+            return;
+        }
+        // d = J'g in units of sigma (Gx + c): the full step is obj_scale / sigma of -J2 d
+        let full = self.obj_scale / self.gsig;
+        for c in t..n {
+            let coef = -full * self.d[c];
             axpy(coef, &self.j[c * ld..c * ld + n], &mut self.x[..n]);
         }
     }

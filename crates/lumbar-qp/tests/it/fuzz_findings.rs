@@ -572,10 +572,14 @@ fn variables_fixed_at_5e25_are_reported_at_their_bounds_exactly() {
 /// Original failure (fuzz target `qp_solve`): `Kkt { primal: 7.006237812134941e-10, dual: 0.0,
 /// complementarity: 0.0, stationarity: 5.3237668359074064e-5 }`.
 ///
-/// **Open.** The rounding to expect at condition 1e13 is of this size; an iterative refinement
-/// of the step (not only of feasibility, as now) might recover it. Not attempted in the time.
+/// Root cause: the multipliers, not `x`. Refining `x` (feasibility, then a Newton step on the
+/// working set) left the residual at 5.3e-5: it lies in the span of the members' normals,
+/// and `R^-1 J1'g` computes the multipliers through `J = L^-T Q`, whose rounding grows with
+/// G's condition. The solver now verifies stationarity, signs and complementarity of every
+/// optimum (not only feasibility) and, when they fail, refits the multipliers by least
+/// squares on the members' own normals. Measured after the fix: stationarity 3.2e-6 (it was
+/// 5.3e-5), primal 7.0e-10.
 #[test]
-#[ignore = "open (issue 8 fuzzing): on G with a pivot 3e-13 of its diagonal the stationarity residual is 4x the target's tolerance; see docs/reliability.md"]
 fn a_hessian_with_a_pivot_of_3e_13_gives_a_stationary_optimum() {
     let text = r#"{"n": 3, "hessian": [[8.661127378923306e-14, -1.1541095456216313e-07, -1.1079451638515833e-07], [-1.1541095456216313e-07, 0.295517109657757, 0.28936562944766486], [-1.1079451638515833e-07, 0.28936562944766486, 0.2834602084456984]], "linear": [0.7058823531055275, 0.705877346315364, 0.7372549021324398], "equalities": {"matrix": [[0.7372549021324398, 0.7397268259617159, 0.7372549021324398]], "rhs": [0.7372549021324398]}, "inequalities": {"matrix": [[0.7058823549681726, 0.7372549021324398, 0.7372549021324398], [0.7372549021324398, 0.7372549021324398, -1.926813275519206e-05], [0.0, 0.0, -0.39215686330206545]], "lower": [0.7372549021324398, 0.019317626496459184, -0.39215686330206545]}, "bounds": {"lower": [-0.39215686330206545, null, null], "upper": [null, null, null]}}"#;
     let p = lumbar_qp::file::problem_from_json(text).unwrap();
@@ -583,4 +587,91 @@ fn a_hessian_with_a_pivot_of_3e_13_gives_a_stationary_optimum() {
     assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
     let k = s.kkt();
     assert!(k.stationarity <= 1e-6 * (5.5 + 0.74 * 11.3), "{k:?}");
+}
+
+/// The target's Kuhn-Tucker check (fuzz_targets/qp_solve.rs), written out: dual, stationarity
+/// and complementarity within 1e-6 of the data's largest magnitudes (`b` with finite bounds).
+fn passes_the_targets_check(p: &Problem, s: &ActiveSetSolver) -> bool {
+    let max = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0_f64, |a, b| a.max(b.abs()));
+    let (g, ae, ai) = (p.hessian(), p.equality_matrix(), p.inequality_matrix());
+    let gmax = max(&mut g
+        .col_iter()
+        .flat_map(|c| c.iter().copied().collect::<Vec<_>>()));
+    let amax = max(&mut ae
+        .row_iter()
+        .chain(ai.row_iter())
+        .flat_map(|r| r.iter().copied().collect::<Vec<_>>()));
+    let cmax = max(&mut p.linear().iter().copied());
+    let bmax = max(&mut p
+        .equality_rhs()
+        .iter()
+        .chain(p.inequality_lower().iter())
+        .chain(p.lower_bounds())
+        .chain(p.upper_bounds())
+        .copied()
+        .filter(|b| b.is_finite()));
+    let xmax = max(&mut s.x().iter().copied());
+    let m = s.multipliers();
+    let lmax = max(&mut m
+        .equalities
+        .iter()
+        .chain(m.inequalities)
+        .chain(m.lower)
+        .chain(m.upper)
+        .copied());
+    let scale = 1.0 + (gmax + amax) * xmax + bmax + cmax + xmax;
+    let k = s.kkt();
+    k.dual <= 1e-6 * (1.0 + lmax)
+        && k.stationarity <= 1e-6 * (scale + amax.max(1.0) * lmax)
+        && k.complementarity <= 1e-6 * scale * (1.0 + lmax)
+}
+
+/// fuzz/seeds/qp_solve/open-stationarity-1e-2-of-745 (the second 600 s run): G = L L' + dI
+/// with entries of 1e11 to 3e12 (nearly singular), c = (743.7, 0, ...), the row 2899 x0 >= 0
+/// and three zero rows. The optimum is x = 0 (the row active, multiplier 743.67 / 2899.17 =
+/// 0.2565). Reported `Optimal` at |x| = 1.1e-13, which G turns into a stationarity residual
+/// of 0.011 where the target allows 7.5e-4.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 0.0, dual: 0.0, complementarity:
+/// 8.454564075749203e-11, stationarity: 0.01081934511466439 }, scale 745.0430207763413`.
+///
+/// Root cause: the verification of an optimum looked at feasibility only, and its
+/// refinement corrected only the members' residuals. The solver now verifies stationarity,
+/// signs and complementarity too, and refines with a Newton step on the working set
+/// (`x -= J2 J2' (Gx + c)`) as well. Measured after the fix: |x| = 5.6e-19, stationarity
+/// 1.9e-7.
+#[test]
+fn an_optimum_1e_13_off_a_vertex_of_a_hessian_of_1e12_is_refined() {
+    let text = r#"{ "n": 6, "hessian": [ [ 135886197680.3156, 135886195963.02301, -2.00323889535453e-158, -280445982616.7428, 0.0, -138786514463.31555 ], [ 135886195963.02301, 141034608461.37665, -54588139183.48483, -225857839923.99225, -67562494741.5693, -165799200158.00372 ], [ -2.00323889535453e-158, -54588139183.48483, 1157585545978.3818, -578792772634.5544, -5640620080.951782, 780667060241.5953 ], [ -280445982616.7428, -225857839923.99225, -578792772634.5544, 1157585545269.8462, -716358612740.7542, 18824195.03918457 ], [ 0.0, -67562494741.5693, -5640620080.951782, -716358612740.7542, 3269508224359.5127, -1181590975429.8877 ], [ -138786514463.31555, -165799200158.00372, 780667060241.5953, 18824195.03918457, -1181590975429.8877, 1934361847972.9136 ] ], "linear": [ 743.6713207250793, 0.0, -0.0, 0.0, 0.0, 0.0 ], "constant": 0.0, "inequalities": { "matrix": [ [ 2899.169457563744, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ] ], "lower": [ 0.0, 0.0, 0.0, 0.0 ] } }"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let lam = 743.6713207250793 / 2899.169457563744;
+    assert!((s.multipliers().inequalities[0] / lam - 1.0).abs() < 1e-12);
+    assert!(s.x().iter().all(|v| v.abs() < 1e-15), "{:?}", s.x());
+}
+
+/// fuzz/seeds/qp_solve/open-negative-multipliers-1e284 (the second 600 s run): c2 = 1e300
+/// held back by the row 3.8e146 x2 >= 0 (multiplier 2.6e153), beside an equality and rows
+/// with coefficients of 1e-300 and G entries down to 5e-17. Reported `Optimal` with a
+/// multiplier of -1.6e284 (the largest was 3.7e284).
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: 7.811529201262601e-13, dual:
+/// 1.5680322335988734e284, complementarity: 5.551115123125783e283, stationarity:
+/// 3.106706135660076e285 }`.
+///
+/// Root cause: as for the stationarity findings, multipliers from `R^-1 J1'g` on an optimum
+/// verified for feasibility only; the new verification rejects them and the solver refits
+/// them by least squares on the members' normals. Measured after the fix: the largest
+/// multiplier 2.6e153 (row 0: 1e300 / 3.8e146), the most negative -2.9 (rounding beside
+/// c = 1e300). (This problem read from JSON came out differently until serde_json's
+/// `float_roundtrip` was enabled: its default parser may be an ulp off.)
+#[test]
+fn multipliers_beside_a_linear_term_of_1e300_have_the_right_sign() {
+    let text = r#"{ "n": 4, "hessian": [ [ 0.5435647315602448, 0.45139620759685806, -3.4331736422386404e-10, -3.4331736422386404e-10 ], [ 0.45139620759685806, 0.9183906613802633, -6.284112533071479e-10, -8.611206523449949e-8 ], [ -3.4331736422386404e-10, -6.284112533071479e-10, 4.65661288175101e-10, 5.464378954416042e-17 ], [ -3.4331736422386404e-10, -8.611206523449949e-8, 5.464378954416042e-17, 4.656748407022697e-10 ] ], "linear": [ -4.656612875245797e-10, 0.7372741697995338, 1e+300, 0.7372549771039071 ], "constant": 0.0, "equalities": { "matrix": [ [ -0.7921640438922514, -0.7921568633951978, 1e-300, 0.0 ] ], "rhs": [ 0.0 ] }, "inequalities": { "matrix": [ [ 0.0, 0.0, 3.7921287488141965e+146, -0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 1e-300, 0.741210937379492, 0.7372549021324398, -0.3764705887886093 ], [ 0.7421874249084794, -6.274320188106187e-6, 0.7372549021324398, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ] ], "lower": [ 0.0, 0.0, 0.7372530697552734, 0.0, 0.0, 0.0 ] } }"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let lam0 = 1e300 / 3.7921287488141965e146;
+    assert!((s.multipliers().inequalities[0] / lam0 - 1.0).abs() < 1e-9);
 }
