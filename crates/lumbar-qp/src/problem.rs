@@ -134,6 +134,30 @@ fn transposed(m: MatRef<'_, f64>) -> Vec<f64> {
 /// Euclidean norms of the rows, scaled by each row's largest entry so that rows with entries
 /// beyond 1e154 (whose squares overflow) or below 1e-154 (whose squares underflow) get their
 /// true norm, not infinity or 0.
+/// `row_factor` of each row of `normals` (one normal of length `n` after another).
+fn row_factors<'a>(normals: &'a [f64], rhs: &'a [f64], n: usize) -> impl Iterator<Item = f64> + 'a {
+    normals
+        .chunks_exact(n.max(1))
+        .zip(rhs)
+        .map(|(a, &b)| row_factor(a, b))
+}
+
+/// The power of 2 that `rows_equilibrated` scales the row `a'x >= b` (or `= b`) by.
+fn row_factor(a: &[f64], b: f64) -> f64 {
+    let big = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if big == 0.0 || (2f64.powi(-40)..=2f64.powi(40)).contains(&big) {
+        return 1.0;
+    }
+    // 2^e with big 2^e in [1, 2), then no further than keeps |b| 2^e within 2^1000
+    let mut e = -(big.log2().floor() as i32);
+    if b != 0.0 {
+        let room = 1000 - b.abs().log2().ceil() as i32;
+        e = e.min(room.max(0));
+    }
+    e = e.clamp(-1000, 1000);
+    2f64.powi(e)
+}
+
 fn row_norms(normals: &[f64], n: usize) -> Vec<f64> {
     normals
         .chunks_exact(n)
@@ -417,6 +441,45 @@ impl Problem {
             f += x[j] * (0.5 * crate::kernels::dot(col, x) + self.linear[j]);
         }
         f
+    }
+
+    /// The problem with every row whose largest coefficient lies outside `[2^-40, 2^40]`
+    /// scaled by the power of 2 that brings it into `[1, 2)` (its right-hand side with it;
+    /// less if that would take `|b|` past 2^1000), and the factors (1 for rows left as they
+    /// are); `None` when no row needs it (the common case). A power of 2 scales exactly: the
+    /// scaled problem has the same solutions, and its multipliers times the factors are the
+    /// original's. Rows of 1e-300 beside a Hessian scaled up to 1 would otherwise have
+    /// multipliers past f64.
+    pub(crate) fn rows_equilibrated(&self) -> Option<(Problem, Vec<f64>, Vec<f64>)> {
+        let n = self.n();
+        let eq = || row_factors(&self.eq_normals, &self.eq_rhs, n);
+        let ineq = || row_factors(&self.ineq_normals, &self.ineq_lower, n);
+        // checked before anything is allocated: a solve must not allocate in the common case
+        if eq().chain(ineq()).all(|f| f == 1.0) {
+            return None;
+        }
+        let (eq, ineq): (Vec<f64>, Vec<f64>) = (eq().collect(), ineq().collect());
+        let mut p = self.clone();
+        for (i, &f) in eq.iter().enumerate() {
+            p.eq_normals[i * n..i * n + n]
+                .iter_mut()
+                .for_each(|v| *v *= f);
+            p.eq_rhs[i] *= f;
+            p.eq_norms[i] *= f;
+        }
+        let rows = ineq.len();
+        for (i, &f) in ineq.iter().enumerate() {
+            p.ineq_normals[i * n..i * n + n]
+                .iter_mut()
+                .for_each(|v| *v *= f);
+            for j in 0..n {
+                p.ineq_by_var[j * rows + i] *= f;
+            }
+            p.ineq_lower[i] *= f;
+            p.ineq_norms[i] *= f;
+            p.ineq_unit[i].1 *= f;
+        }
+        Some((p, eq, ineq))
     }
 
     /// Whether `id` names a constraint that exists in this problem (a finite bound for bounds).

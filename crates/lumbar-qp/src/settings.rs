@@ -11,7 +11,9 @@ pub struct Settings {
     /// phase 2 together) before giving up with an iteration-limit outcome. Default 5000.
     pub max_iterations: usize,
     /// Largest constraint violation accepted, relative to `1 + |b_i|` of the row (rows are
-    /// compared as given, not normalised). Default 1e-9.
+    /// compared as given, not normalised, unless their largest coefficient lies outside
+    /// `[2^-40, 2^40]`: such a row is scaled by a power of 2 into `[1, 2)` for the solve, and
+    /// its violation is measured in units of that coefficient). Default 1e-9.
     pub feasibility_tolerance: f64,
     /// A multiplier counts as negative (and its constraint is released) only below
     /// `-optimality_tolerance * max(1, |Gx + c|_inf) / |a_i|`. Default 1e-12.

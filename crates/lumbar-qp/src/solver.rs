@@ -201,6 +201,8 @@ struct Workspace {
     factor_ok: bool,
     /// `g`, `d` and `lam` are those of the current `x` and working set
     lam_current: bool,
+    /// Whether `finish` reported multipliers (phase 2's factorisation was current).
+    multipliers_reported: bool,
     // results
     status: Option<Status>,
     iterations: usize,
@@ -301,7 +303,13 @@ impl ActiveSetSolver {
                 return Err(QpError::UnknownConstraint { id });
             }
         }
-        let status = self.ws.run(problem, &self.settings, working_set);
+        let status = match problem.rows_equilibrated() {
+            None => self.ws.run(problem, &self.settings, working_set),
+            Some((scaled, eq, ineq)) => {
+                let status = self.ws.run(&scaled, &self.settings, working_set);
+                self.ws.rows_unscaled(problem, &eq, &ineq, status)
+            }
+        };
         self.ws.status = Some(status);
         Ok(status)
     }
@@ -924,16 +932,21 @@ impl Workspace {
             }
         }
         if self.overflow && matches!(status, Status::Optimal | Status::Infeasible { .. }) {
-            self.factor_ok = false;
-            self.x.fill(0.0);
-            self.objective = pb.constant;
-            self.kkt = Kkt::default();
-            self.working_set.clear();
-            self.conflicting.clear();
-            self.clear_multipliers();
-            return Status::NumericalBreakdown;
+            return self.broke_down(pb);
         }
         status
+    }
+
+    /// A numerical breakdown: no point, no multipliers, the factorisation not reused.
+    fn broke_down(&mut self, pb: &Problem) -> Status {
+        self.factor_ok = false;
+        self.x.fill(0.0);
+        self.objective = pb.constant;
+        self.kkt = Kkt::default();
+        self.working_set.clear();
+        self.conflicting.clear();
+        self.clear_multipliers();
+        Status::NumericalBreakdown
     }
 
     /// Every multiplier to zero.
@@ -2013,6 +2026,55 @@ impl Workspace {
                 self.working_set.push(id);
             }
         }
+        self.multipliers_reported = with_multipliers;
+        self.kkt_residuals(pb);
+    }
+
+    /// Back to the rows as given after a solve of `rows_equilibrated`'s problem (`eq`,
+    /// `ineq` its factors): the multipliers times the factors, the residuals and the
+    /// Kuhn-Tucker residuals recomputed on `pb`, and an infeasible answer's violation measured
+    /// on `pb`'s rows at the same point. `x`, the objective and the working set are the same.
+    /// An optimum is verified again in `pb`'s units (`kkt_verified`: the scale of the
+    /// multipliers changed), with the multipliers refitted on `pb`'s normals if it fails,
+    /// and is a breakdown if that fails too.
+    fn rows_unscaled(&mut self, pb: &Problem, eq: &[f64], ineq: &[f64], status: Status) -> Status {
+        match status {
+            Status::NotPositiveDefinite { .. } | Status::NumericalBreakdown => return status,
+            Status::Optimal | Status::Infeasible { .. } | Status::IterationLimit { .. } => {}
+        }
+        for (l, f) in self.mult_eq.iter_mut().zip(eq) {
+            *l *= f;
+        }
+        for (l, f) in self.mult_ineq.iter_mut().zip(ineq) {
+            *l *= f;
+        }
+        self.residuals(pb);
+        self.kkt_residuals(pb);
+        match status {
+            Status::Infeasible { .. } => Status::Infeasible {
+                violation: self.kkt.primal,
+            },
+            Status::Optimal if !self.kkt_verified(pb) => {
+                if self.least_squares_multipliers(pb) {
+                    self.working_set.clear();
+                    self.clear_multipliers();
+                    self.finish(pb, true);
+                }
+                if self.kkt_verified(pb) {
+                    Status::Optimal
+                } else {
+                    self.broke_down(pb)
+                }
+            }
+            other => other,
+        }
+    }
+
+    /// `kkt` from the residuals `res`, the multipliers by family and `g = Gx + c` (in the
+    /// problem's units), as `finish` leaves them.
+    fn kkt_residuals(&mut self, pb: &Problem) {
+        let n = self.n;
+        let with_multipliers = self.multipliers_reported;
         // KKT residuals, by family
         let (me, mi) = (self.me, self.mi);
         let mut primal = 0.0_f64;

@@ -166,16 +166,53 @@ fn a_blocking_row_that_looks_dependent_in_the_metric_of_g_is_not_crossed() {
 /// it and drove its elastic variable to 0 past it. f64 cannot carry this row's geometry
 /// (|J'a|^2 = 3.8e600); the solver now reports `NumericalBreakdown` whenever a dependency test
 /// overflows, instead of an optimum decided on it.
+///
+/// Later (finding 31, rows of 1e-300): rows whose largest coefficient is outside [2^-40,
+/// 2^40] are now scaled by a power of 2 to [1, 2) before the solve, the test no longer
+/// overflows, and the problem is solved: x1 = 4.66e-4 / 3.6e10, x0 within rounding of 67.7
+/// (its unconstrained value) of [0, 4e-295], the rows feasible as distances (`a'x - b` over
+/// `|a|`), the target's Kuhn-Tucker check passed.
 #[test]
-fn a_row_of_1e300_whose_dependency_test_overflows_is_a_breakdown_not_optimal() {
+fn a_row_of_1e300_whose_dependency_test_overflowed_is_solved_once_rows_are_scaled() {
     let text = r#"{"n": 2, "hessian": [[0.2656195956587883, 0.0], [0.0, 36247096803.81621]],
         "linear": [-17.986632891924415, -0.0004656612875245797],
         "inequalities": {"matrix": [[0.19697472462289722, 0.0], [0.0, 0.0], [-1e+300, 214224.65528092562]],
                          "lower": [0.0, -868849.5349459581, -406993.6985182547]}}"#;
     let p = lumbar_qp::file::problem_from_json(text).unwrap();
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
-    assert!(s.working_set().is_empty() && s.x().iter().all(|&v| v == 0.0));
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let x = s.x();
+    assert!((x[1] / (0.0004656612875245797 / 36247096803.81621) - 1.0).abs() < 1e-12);
+    assert!(x[0].abs() <= 67.7 * f64::EPSILON, "{x:?}");
+    assert!(
+        row_distances_within(&p, &s, Settings::default().feasibility_tolerance),
+        "{:?}",
+        s.kkt()
+    );
+}
+
+/// Whether every row holds at the solver's `x` to `tol` as a distance: `(b - a'x)+ / |a|_inf`
+/// (and `|a'x - b| / |a|_inf` for equalities) within `tol (1 + |x|_inf)`. With the settings'
+/// feasibility tolerance, the promise for rows the solver scales (their residuals measured
+/// in units of `|a|`).
+fn row_distances_within(p: &Problem, s: &ActiveSetSolver, tol: f64) -> bool {
+    let x = s.x();
+    let xs = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let dist = |a: lumbar_qp::faer::RowRef<'_, f64>, b: f64, eq: bool| {
+        let ax: f64 = a.iter().zip(x.iter()).map(|(a, x)| a * x).sum();
+        let an = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let r = if eq {
+            (ax - b).abs()
+        } else {
+            (b - ax).max(0.0)
+        };
+        if an == 0.0 { r } else { r / an }
+    };
+    let (ae, ai) = (p.equality_matrix(), p.inequality_matrix());
+    (0..ae.nrows()).all(|i| dist(ae.row(i), p.equality_rhs()[i], true) <= tol * (1.0 + xs))
+        && (0..ai.nrows())
+            .all(|i| dist(ai.row(i), p.inequality_lower()[i], false) <= tol * (1.0 + xs))
 }
 
 /// fuzz/seeds/qp_solve/breakdown-equality-forcing-x-1e205: the equality 9.5e-130 (x0 + x1 +
@@ -411,12 +448,23 @@ fn a_vertex_of_fixed_variables_on_a_nearly_singular_hessian_is_refined() {
 /// |x| |a|)` overflowed (|x| = 1.3e8, |a| = 1.4e300): an infinite tolerance passes anything.
 /// It is now formed as `ftol (1 + |b|) + (ftol |x|) |a|`, and the rejected optimum ends, after
 /// refinement and a restart, as a breakdown (the data reach 1e300).
+///
+/// Later (finding 31): with rows scaled by powers of 2 to [1, 2) before the solve, the
+/// problem is solved: x4 + x5 = 1 (the row of 1e300 active), x1 = 1.3e8 from G11 = 4.7e-10,
+/// the target's Kuhn-Tucker check passed, every row feasible as a distance.
 #[test]
-fn a_verification_tolerance_that_overflows_does_not_pass_an_infeasible_point() {
+fn a_verification_tolerance_that_overflowed_passes_no_infeasible_point() {
     let text = r#"{"n": 6, "hessian": [[0.7443291058064564, 0.0, 0.0, 0.0, 4.0174699346884033e-10, 4.0174699346884033e-10], [0.0, 4.656612875245797e-10, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 4.656612875245797e-10, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 4.656612875245797e-10, 0.0, 0.0], [4.0174699346884033e-10, 0.0, 0.0, 0.0, 7.083173592040008e-06, -1.2789682519419345e-13], [4.0174699346884033e-10, 0.0, 0.0, 0.0, -1.2789682519419345e-13, 4.656612888256223e-10]], "linear": [-4.656612875245797e-10, -0.06250000049476512, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10], "inequalities": {"matrix": [[-4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -3.0430965139731283e-05, -4.656612875245797e-10], [-4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -0.06274509479419565, 1e+300, 1e+300], [1e+300, 1e+300, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10]], "lower": [-4.656612875245797e-10, 1e+300, 0.0078124995379766915]}}"#;
     let p = lumbar_qp::file::problem_from_json(text).unwrap();
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    assert!(
+        row_distances_within(&p, &s, Settings::default().feasibility_tolerance),
+        "{:?}",
+        s.kkt()
+    );
+    assert!((s.x()[4] + s.x()[5] - 1.0).abs() < 1e-12, "{:?}", s.x());
 }
 
 /// fuzz/seeds/qp_solve/member-off-its-row-after-cancellation: four variables, six nearly
@@ -565,7 +613,7 @@ fn variables_fixed_at_5e25_are_reported_at_their_bounds_exactly() {
     assert!((x[0] / 3.361567839466013e25 - 1.0).abs() < 1e-12, "{x:?}");
 }
 
-/// fuzz/seeds/qp_solve/open-stationarity-hessian-pivot-3e-13 (the 600 s run): G with G00 =
+/// fuzz/seeds/qp_solve/stationarity-hessian-pivot-3e-13 (the 600 s run): G with G00 =
 /// 8.7e-14 beside entries of 0.3 (condition about 1e13), one equality and three rows.
 /// Reported `Optimal` with a stationarity residual of 5.3e-5 where the target allows 1.4e-5
 /// (1e-6 of the scale 5.5 plus the multipliers' 11.3 x 0.74).
@@ -626,7 +674,7 @@ fn passes_the_targets_check(p: &Problem, s: &ActiveSetSolver) -> bool {
         && k.complementarity <= 1e-6 * scale * (1.0 + lmax)
 }
 
-/// fuzz/seeds/qp_solve/open-stationarity-1e-2-of-745 (the second 600 s run): G = L L' + dI
+/// fuzz/seeds/qp_solve/stationarity-1e-2-of-745-refined (the second 600 s run): G = L L' + dI
 /// with entries of 1e11 to 3e12 (nearly singular), c = (743.7, 0, ...), the row 2899 x0 >= 0
 /// and three zero rows. The optimum is x = 0 (the row active, multiplier 743.67 / 2899.17 =
 /// 0.2565). Reported `Optimal` at |x| = 1.1e-13, which G turns into a stationarity residual
@@ -651,7 +699,7 @@ fn an_optimum_1e_13_off_a_vertex_of_a_hessian_of_1e12_is_refined() {
     assert!(s.x().iter().all(|v| v.abs() < 1e-15), "{:?}", s.x());
 }
 
-/// fuzz/seeds/qp_solve/open-negative-multipliers-1e284 (the second 600 s run): c2 = 1e300
+/// fuzz/seeds/qp_solve/negative-multipliers-1e284 (the second 600 s run): c2 = 1e300
 /// held back by the row 3.8e146 x2 >= 0 (multiplier 2.6e153), beside an equality and rows
 /// with coefficients of 1e-300 and G entries down to 5e-17. Reported `Optimal` with a
 /// multiplier of -1.6e284 (the largest was 3.7e284).
@@ -674,4 +722,53 @@ fn multipliers_beside_a_linear_term_of_1e300_have_the_right_sign() {
     assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
     let lam0 = 1e300 / 3.7921287488141965e146;
     assert!((s.multipliers().inequalities[0] / lam0 - 1.0).abs() < 1e-9);
+}
+
+/// fuzz/seeds/qp_solve/hessian-1e-300-row-1e-300 (the second 600 s run, there
+/// `open-breakdown-on-g-1e-300`): G = 1e-300 I, c = (1e-300, 0.952), the row
+/// 1e-300 (x0 + x1) >= 1e-300, x0 >= -0.945. The optimum fits f64: x0 = -x1 = 0.952 / 2e-300 = 4.76e299 (to
+/// within 1 of each other), multiplier 4.76e299. Reported `NumericalBreakdown`.
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// Root cause: G is scaled up by 2^996 (to a diagonal near 1) and the row was left at
+/// 1e-300, so its multiplier in the scaled problem was 2^996 x 4.8e299: past f64. Rows
+/// whose largest coefficient is outside [2^-40, 2^40] are now scaled by a power of 2 into
+/// [1, 2) before the solve (exact), and the multipliers scaled back (finding 31).
+#[test]
+fn a_hessian_and_a_row_of_1e_300_are_solved() {
+    let text = r#"{ "n": 2, "hessian": [ [ 1e-300, 0.0 ], [ 0.0, 1e-300 ] ], "linear": [ 1e-300, 0.9523003105783371 ], "constant": 0.0, "inequalities": { "matrix": [ [ 1e-300, 1e-300 ] ], "lower": [ 1e-300 ] }, "bounds": { "lower": [ -0.9453125572508725, null ], "upper": [ null, null ] } }"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let half = 0.9523003105783371 / 2e-300;
+    let x = s.x();
+    assert!((x[0] / half - 1.0).abs() < 1e-12 && (x[1] / -half - 1.0).abs() < 1e-12);
+    assert!((s.multipliers().inequalities[0] / half - 1.0).abs() < 1e-12);
+    assert_eq!(s.working_set(), &[ConstraintId::Inequality(0)]);
+}
+
+/// fuzz/seeds/qp_solve/iteration-limit-row-4e149 (the second 600 s run, there
+/// `open-iteration-limit-minimise`): G with entries of 0.54 (nearly singular), a row with
+/// the coefficient 4.1e149 on x3 beside coefficients of 0.07-0.8, rows of norm 0.7.
+/// Reported `IterationLimit { phase: Minimise }` after 5,000 iterations.
+/// Original failure (fuzz target `qp_solve`): `the solver answered IterationLimit { phase:
+/// Minimise }`.
+///
+/// Root cause: the row of 4e149 beside rows of norm 1 (not analysed further: the scaling of
+/// finding 31, rows brought to [1, 2) by powers of 2, removed it). Measured after the fix:
+/// `Optimal` in 3 iterations, the target's Kuhn-Tucker check passed.
+#[test]
+fn a_row_of_4e149_beside_rows_of_1_does_not_cycle() {
+    let text = r#"{ "n": 4, "hessian": [ [ 0.5435647315602448, 0.5435547608150091, -3.4331736422386404e-10, 0.5435547608150091 ], [ 0.5435547608150091, 0.5435691217091072, 1.2196538386532257e-7, 0.5435447907206103 ], [ -3.4331736422386404e-10, 1.2196538386532257e-7, 0.5493936547714879, -6.884527598519275e-10 ], [ 0.5435547608150091, 0.5435447907206103, -6.884527598519275e-10, 0.5435447911848851 ] ], "linear": [ -0.001770019997735517, -0.3803892365565473, -0.7921568387151495, 0.7058823531055275 ], "constant": 0.0, "inequalities": { "matrix": [ [ 0.8074448303354181, 0.7372549021324398, 0.07230739205717453, 4.091632977071168e+149 ], [ 0.7372549021324398, 0.7372549021324398, -1.396983862573739e-7, 0.7372549021324398 ], [ 0.0731923622420022, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ] ], "lower": [ 0.7372549021324398, 0.7372549021324398, 0.0, 0.0, 0.0, 0.0 ] } }"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    assert!(
+        row_distances_within(&p, &s, Settings::default().feasibility_tolerance),
+        "{:?}",
+        s.kkt()
+    );
+    assert!(s.iterations() <= 10, "{} iterations", s.iterations());
 }
