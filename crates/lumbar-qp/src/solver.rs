@@ -1978,9 +1978,29 @@ impl Workspace {
         for &j in &self.fix_idx {
             self.x[j] = pb.lower[j];
         }
+        // So is a bound in phase 2's working set (x_j = J1 R^-T b is rounding of |x|: an
+        // activity of 1e-22 for K_j >= 0, or 1e58 off a bound of 0.2 beside |x| = 1e74); the
+        // gradient follows x at the same scale, the multipliers differ by rounding.
+        let mut snapped = false;
+        if with_multipliers && self.ld == n {
+            for i in 0..self.t {
+                let (j, b) = match self.kind(self.w[i]) {
+                    Kind::Lo(j) => (j, pb.lower[j]),
+                    Kind::Up(j) => (j, pb.upper[j]),
+                    _ => continue,
+                };
+                snapped |= self.x[j] != b;
+                self.x[j] = b;
+            }
+        }
         self.residuals(pb);
         if !self.lam_current {
             self.gradient(pb);
+        } else if snapped {
+            let s = self.gsig;
+            for i in 0..n {
+                self.g[i] = s * (dot(&pb.hessian[i * n..i * n + n], &self.x[..n]) + pb.linear[i]);
+            }
         }
         let with_multipliers = with_multipliers && self.ld == n;
         if with_multipliers && !self.lam_current {

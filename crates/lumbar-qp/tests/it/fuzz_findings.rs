@@ -772,3 +772,31 @@ fn a_row_of_4e149_beside_rows_of_1_does_not_cycle() {
     );
     assert!(s.iterations() <= 10, "{} iterations", s.iterations());
 }
+
+/// fuzz/seeds/qp_solve/bound-member-1e58-off-beside-x-1e74 (a 600 s run of this session):
+/// c2 = -2.9e76 drives x2 to 9.7e71 and x3 to -1.9e74 along the rows; x0 and x1 end on their
+/// bounds (-0.376 and -0.066). Reported `NumericalBreakdown`: x0 came out at -2e58, the
+/// rounding of |x| = 1e74 in `x = J1 R^-T b`, so the bounds in the working set were not
+/// active and the verification, refinement and restart (x0 at 3e42, then 2e41) all failed.
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// Root cause: bounds are verified without an |x| allowance (finding 23), rightly, but a
+/// member bound's x_j was still computed through J. Phase 2's bounds in the working set are
+/// now set to their values exactly, as fixed variables were (finding 27); on the model's
+/// problems this turns activities of 1e-15 psi at K_j >= 0 into exact zeros.
+#[test]
+fn a_bound_in_the_working_set_holds_exactly_beside_x_of_1e74() {
+    let text = r#"{ "n": 4, "hessian": [ [ 0.5182155931618062, 0.14173757443899368, 4.3478614497505236e-8, -0.14634831215023797 ], [ 0.14173757443899368, 0.6599308379057013, 0.14117651451311214, -0.004610536698805845 ], [ 4.3478614497505236e-8, 0.14117651451311214, 0.5459813566702957, 0.20516066502078134 ], [ -0.14634831215023797, -0.004610536698805845, 0.20516066502078134, 0.8112322614498901 ] ], "linear": [ -0.37646999274216125, 0.014154411393289646, -2.877773982509086e+76, -0.002502474003705417 ], "constant": 0.0, "inequalities": { "matrix": [ [ -1.1175870900589913e-7, -4.656612875245797e-10, 0.3058517027207891, -0.29803921622132845 ], [ -0.29803921622132845, -0.29803921622132845, -0.2980392870018442, -0.29803921622132845 ], [ -1.8160790213458608e-8, -4.656612875245797e-10, -8.894130591719472e-8, -4.656612875245797e-10 ] ], "lower": [ 0.32696078406970985, -0.29803921622132845, -0.3764706828521894 ] }, "bounds": { "lower": [ -0.3764705887886093, -0.06625622700259845, 0.0, null ], "upper": [ 0.22614616864647072, -4.656612875245797e-10, null, null ] } }"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    assert!(row_distances_within(
+        &p,
+        &s,
+        Settings::default().feasibility_tolerance
+    ));
+    assert_eq!(s.x()[0], -0.3764705887886093);
+    assert_eq!(s.x()[1], -0.06625622700259845);
+    assert_eq!(s.kkt().primal, 0.0);
+}
