@@ -103,7 +103,9 @@ fn max_abs(it: impl IntoIterator<Item = f64>) -> f64 {
 
 /// A lower bound on `|x|_inf` at any feasible point: an equality `a'x = b`, or an inequality
 /// `a'x >= b` with `b > 0`, needs `|x|_inf >= |b| / |a|_1` (infinite for a zero row, which
-/// cannot hold; 0 when no row forces anything).
+/// cannot hold), and a bound `x_j >= l > 0` or `x_j <= u < 0` needs `|x_j| >= |l|`, `|u|`
+/// (found by this target: x0 >= 3.8e146 with G00 = 1.4e69, an objective of 1e362; 0 when
+/// nothing forces anything).
 fn forced_x(p: &Problem) -> f64 {
     let n = p.n();
     let ae = p.equality_matrix();
@@ -117,7 +119,9 @@ fn forced_x(p: &Problem) -> f64 {
     let ineq = (0..p.n_inequalities())
         .filter(|&i| p.inequality_lower()[i] > 0.0)
         .map(|i| p.inequality_lower()[i] / row_l1(ai, i));
-    eq.chain(ineq).fold(0.0, f64::max)
+    let lower = p.lower_bounds().iter().filter(|&&l| l > 0.0).copied();
+    let upper = p.upper_bounds().iter().filter(|&&u| u < 0.0).map(|u| -u);
+    eq.chain(ineq).chain(lower).chain(upper).fold(0.0, f64::max)
 }
 
 /// A lower bound on the objective at any feasible point, from `forced_x` and Gershgorin's
@@ -207,6 +211,32 @@ fn row_norm_span(p: &Problem) -> f64 {
         (lo.min(v), hi.max(v))
     });
     if norms.len() < 2 { 1.0 } else { hi / lo }
+}
+
+/// The smallest pivot of G's Cholesky factorisation (`L D L'`, in f64) over G's largest
+/// diagonal entry: the smallest eigenvalue is at most the smallest pivot and the largest at
+/// least the largest diagonal entry, so a ratio r proves `cond(G) >= 1 / r` (0 or negative:
+/// G is, to rounding, singular or indefinite).
+fn pivot_ratio(p: &Problem) -> f64 {
+    let n = p.n();
+    let g = p.hessian();
+    let mut a = Mat::<f64>::from_fn(n, n, |i, j| g[(i, j)]);
+    let dmax = (0..n).map(|i| g[(i, i)]).fold(0.0_f64, f64::max);
+    let mut least = f64::INFINITY;
+    for k in 0..n {
+        let d = a[(k, k)];
+        least = least.min(d);
+        if !(d > 0.0) {
+            break;
+        }
+        for i in (k + 1)..n {
+            let f = a[(i, k)] / d;
+            for j in (k + 1)..n {
+                a[(i, j)] -= f * a[(k, j)];
+            }
+        }
+    }
+    if dmax > 0.0 { least / dmax } else { 0.0 }
 }
 
 /// The largest magnitude in the problem's data.
@@ -316,8 +346,14 @@ fuzz_target!(|data: &[u8]| {
         // check, when c^2 / G overflows (found by this target: G = 5e-324 I, c = -8.6e5 and
         // a row x0 + x1 <= 1 along which the objective falls to -7e334). Such problems with
         // a moderate optimum are solved (fuzz_findings.rs); this check no longer sees them.
+        // And a breakdown is honest when G's condition provably exceeds 1e10: the method
+        // works through G's inverse factor (thesis appendix D), whose rounding, 1e-16 times
+        // the condition, then passes the 1e-6 of the Kuhn-Tucker check (found by this
+        // target: G with pivots 1e-12 of its diagonal, and a G whose last pivot is -4e-4 in
+        // exact arithmetic and +2.5e-3 in f64).
         Status::NumericalBreakdown
             if data_max(&p).max(forced_x(&p)) >= 1e150
+                || pivot_ratio(&p) < 1e-10
                 || objective_floor(&p) >= 1e300
                 || unconstrained_x(&p) >= 1e300
                 || linear_over_quadratic(&p) >= 1e300

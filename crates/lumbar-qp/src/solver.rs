@@ -1597,7 +1597,19 @@ impl Workspace {
     /// Ratio test (thesis D.18-D.23) over the inequality-like constraints off the working set.
     /// `p` holds the step (with `p[n]` the elastic component in phase 1). Fills `ap` with
     /// `a_k'p` (x part only). Returns `(alpha_max, k)` (`k = NOT_IN` if nothing blocks).
-    fn ratio_test(&mut self, pb: &Problem, phase1: bool, bland: bool) -> (f64, usize) {
+    ///
+    /// A constraint whose rate `-a'p / |a|` is at rounding level (`STEP_TINY |p|`) does not
+    /// block, unless a step of `reach` (phase 2's full step; 0 in phase 1) would leave it
+    /// violated beyond `ftol (1 + |b|)`: beside components of 1e12, a bound's `p_j = -1.07`
+    /// is below `1e-12 |p|` and real (found by the `qp_solve` fuzz target).
+    fn ratio_test(
+        &mut self,
+        pb: &Problem,
+        phase1: bool,
+        bland: bool,
+        reach: f64,
+        ftol: f64,
+    ) -> (f64, usize) {
         let (n, me, mi) = (self.n, self.me, self.mi);
         let pnorm = norm_inf(&self.p[..self.nd]);
         let thr = STEP_TINY * pnorm;
@@ -1607,10 +1619,10 @@ impl Workspace {
         let mut best_k = NOT_IN;
         let mut best_rate = 0.0;
         // `ap` and `res` include the elastic part in phase 1: `e_k p_s` and `e_k s`
-        let mut consider = |k: usize, ap: f64, res: f64, anorm: f64, skip: bool| {
+        let mut consider = |k: usize, ap: f64, res: f64, anorm: f64, b: f64, skip: bool| {
             if ap < 0.0 && !skip {
                 let rate = -ap / anorm;
-                if rate > thr {
+                if rate > thr || res + reach * ap < -ftol * (1.0 + b.abs()) {
                     let alpha = res.max(0.0) / -ap;
                     let better = alpha < best
                         || (alpha == best && if bland { k < best_k } else { rate > best_rate });
@@ -1635,6 +1647,7 @@ impl Workspace {
                     self.ap[k] + ps * e,
                     self.res[k] + s * e,
                     self.anorm[k],
+                    pb.ineq_lower[k - me],
                     self.skip[k],
                 );
             }
@@ -1643,7 +1656,8 @@ impl Workspace {
                 if self.pos[k] != NOT_IN {
                     continue;
                 }
-                consider(k, self.ap[k], self.res[k], self.anorm[k], self.skip[k]);
+                let b = pb.ineq_lower[k - me];
+                consider(k, self.ap[k], self.res[k], self.anorm[k], b, self.skip[k]);
             }
         }
         for &j in &self.lo_idx {
@@ -1652,7 +1666,14 @@ impl Workspace {
                 continue;
             }
             self.ap[k] = p[j];
-            consider(k, p[j] + ps, self.res[k] + s, 1.0, self.skip[k]);
+            consider(
+                k,
+                p[j] + ps,
+                self.res[k] + s,
+                1.0,
+                pb.lower[j],
+                self.skip[k],
+            );
         }
         for &j in &self.up_idx {
             let k = me + mi + n + j;
@@ -1660,7 +1681,14 @@ impl Workspace {
                 continue;
             }
             self.ap[k] = -p[j];
-            consider(k, ps - p[j], self.res[k] + s, 1.0, self.skip[k]);
+            consider(
+                k,
+                ps - p[j],
+                self.res[k] + s,
+                1.0,
+                pb.upper[j],
+                self.skip[k],
+            );
         }
         if phase1 {
             let k = self.m - 1; // the elastic bound s >= 0
@@ -1810,7 +1838,7 @@ impl Workspace {
             if !self.p[..nd].iter().all(|v| v.is_finite()) {
                 return Err(Status::NumericalBreakdown);
             }
-            let (alpha, k) = self.ratio_test(pb, true, bland);
+            let (alpha, k) = self.ratio_test(pb, true, bland, 0.0, st.feasibility_tolerance);
             if k == NOT_IN || !alpha.is_finite() {
                 return Err(Status::NumericalBreakdown);
             }
@@ -1937,13 +1965,13 @@ impl Workspace {
             if !self.p[..n].iter().all(|v| v.is_finite()) {
                 return Status::NumericalBreakdown;
             }
-            let (alpha_max, k) = self.ratio_test(pb, false, bland);
             // the full step, in units of p (1 unless the gradient was rescaled)
             let full = if self.gsig == self.obj_scale {
                 1.0
             } else {
                 self.obj_scale / self.gsig
             };
+            let (alpha_max, k) = self.ratio_test(pb, false, bland, full, st.feasibility_tolerance);
             let blocked = k != NOT_IN && alpha_max < full;
             if blocked {
                 self.jt_normal(pb, k, false);

@@ -800,3 +800,29 @@ fn a_bound_in_the_working_set_holds_exactly_beside_x_of_1e74() {
     assert_eq!(s.x()[1], -0.06625622700259845);
     assert_eq!(s.kkt().primal, 0.0);
 }
+
+/// fuzz/seeds/qp_solve/bound-component-below-step-tiny (a 600 s run of this session): the row
+/// -4.7e-10 (x0 + x1) - 0.76 x2 - 0.76 x3 >= 0.82 with x2 fixed and x3 in [-3e-5, -5e-10],
+/// beside the equality 0.738 x0 + 0.737 x1 + ... = 0, is met only at |x| = 1.3e12 (x0 + x1 =
+/// -1.8e9 along the equality). Reported `NumericalBreakdown`: phase 2 stepped from phase 1's
+/// point at 1.3e12 back to |x| = 1 and left x3 at -1.07, past its bound by 1.07.
+/// Original failure (fuzz target `qp_solve`): `the solver answered NumericalBreakdown`.
+///
+/// Root cause: the ratio test let a constraint block only if its rate `-a'p / |a|` exceeded
+/// `1e-12 |p|`; beside components of 1e12, x3's `p_3 = -1.07` was below it. It now also
+/// blocks when the full step would leave it violated beyond the feasibility tolerance.
+/// Measured after the fix: `Optimal` at |x| = 1.3e12, the target's check passed.
+#[test]
+fn a_bound_component_below_the_step_threshold_still_blocks() {
+    let text = r#"{ "n": 4, "hessian": [ [ 1.2494470842001109, 0.5222700949594498, -3.4331736422386404e-10, -3.4331736422386404e-10 ], [ 0.5222700949594498, 1.2077163789353573, -3.275706783529133e-10, 1.2491888497842087e-7 ], [ -3.4331736422386404e-10, -3.275706783529133e-10, 0.7058823531055275, 3.6888565565538346e-10 ], [ -3.4331736422386404e-10, 1.2491888497842087e-7, 3.6888565565538346e-10, 1.8316546613418248 ] ], "linear": [ 0.7372559731534012, 0.7372549021324398, 0.7372549021324398, 0.7372549021324398 ], "constant": 0.0, "equalities": { "matrix": [ [ 0.7382314217920561, 0.7372549021324398, 0.7371323531200794, -0.00001926813275519206 ] ], "rhs": [ -4.656612875245797e-10 ] }, "inequalities": { "matrix": [ [ -4.656612875245797e-10, -4.656612875245797e-10, -0.7607842691991406, -0.7646905643701044 ], [ -0.0, -0.0, -0.0, -0.0 ], [ -0.0, -0.0, 0.741210937379492, 0.7372549021324398 ] ], "lower": [ 0.8207720591783394, -0.0, -4.656612875245797e-10 ] }, "bounds": { "lower": [ 0.7372545002667487, null, -4.656612875245797e-10, -0.000029683578773254332 ], "upper": [ null, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10 ] } }"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let x = s.x();
+    assert!(
+        x[3] >= -2.9683578773254332e-5 && x[3] <= -4.656612875245797e-10,
+        "{x:?}"
+    );
+    assert!(x[0] > 1e12, "{x:?}");
+}
