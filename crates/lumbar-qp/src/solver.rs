@@ -976,7 +976,7 @@ impl Workspace {
             return true;
         }
         for _ in 0..2 {
-            self.refine(pb);
+            self.refine(pb, st);
             if !self.x[..self.n].iter().all(|v| v.is_finite()) {
                 return false;
             }
@@ -1093,8 +1093,10 @@ impl Workspace {
     /// `x += J1 R^-T (b_W - N'x)`, the least G-norm correction that makes the members active,
     /// then `x -= J2 J2' (Gx + c)`, the Newton step to the minimiser on their intersection
     /// (it leaves `N'x` as it is): a point 1e-13 from a vertex of a G of norm 1e12 is a
-    /// stationarity residual of 1e-2.
-    fn refine(&mut self, pb: &Problem) {
+    /// stationarity residual of 1e-2. The Newton step is cut where it would cross a
+    /// constraint off the working set (phase 2's ratio test): on a nearly singular reduced
+    /// Hessian a residual of 3e-5 asked for a step of 2e5, past a bound.
+    fn refine(&mut self, pb: &Problem, st: &Settings) {
         let (n, t, ld) = (self.n, self.t, self.ld);
         for i in 0..t {
             let k = self.w[i];
@@ -1111,10 +1113,16 @@ impl Workspace {
         }
         // d = J'g in units of sigma (Gx + c): the full step is obj_scale / sigma of -J2 d
         let full = self.obj_scale / self.gsig;
+        self.p[..n].fill(0.0);
         for c in t..n {
-            let coef = -full * self.d[c];
-            axpy(coef, &self.j[c * ld..c * ld + n], &mut self.x[..n]);
+            let coef = -self.d[c];
+            axpy(coef, &self.j[c * ld..c * ld + n], &mut self.p[..n]);
         }
+        self.residuals(pb);
+        self.clear_skips();
+        let (alpha_max, _) = self.ratio_test(pb, false, false, full, st.feasibility_tolerance);
+        let alpha = alpha_max.min(full);
+        axpy(alpha, &self.p[..n], &mut self.x[..n]);
     }
 
     /// Whether the current `x` (residuals fresh, as `finish` leaves them) satisfies every
