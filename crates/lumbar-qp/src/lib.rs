@@ -77,6 +77,11 @@
 //!
 //! ## The order of a solve
 //!
+//! 0. Rows whose largest coefficient is outside `[2^-40, 2^40]` are scaled by a power of 2
+//!    into `[1, 2)` (exact; the common case scans the rows and copies nothing). Multipliers
+//!    and Kuhn-Tucker residuals are reported in the rows' own units, and the optimum is
+//!    verified again there. A Hessian of 1e-300 scaled up to 1 beside a row of 1e-300 would
+//!    otherwise put the row's multiplier past f64.
 //! 1. Cholesky of `G` (fails: not positive definite) and `J = L^-T`, both kept for the next
 //!    solve if `G` does not change.
 //! 2. Working set: the equalities and fixed variables, then the warm start (dependent ids
@@ -92,12 +97,20 @@
 //! 5. Phase 2, appendix D proper: from the feasible `x`, steps `p = -J2 J2'g`, the ratio
 //!    test, multipliers, release of the most negative one, until every multiplier of an
 //!    inequality is non-negative.
-//! 6. The Kuhn-Tucker residuals of the result, from scratch.
-//! 7. Verification: if the optimum violates a constraint beyond the feasibility tolerance
-//!    (plus the rounding of `a'x`), steps 2-6 run once more from its working set, and a second
-//!    failure is a [`Status::NumericalBreakdown`]. Only badly scaled problems get here (iterates
-//!    of size 1e283 on the way to an optimum of size 1e5 lose it to cancellation); the check
-//!    costs one comparison when the largest violation is within the tolerance.
+//! 6. The Kuhn-Tucker residuals of the result, from scratch; fixed variables and the bounds
+//!    of the working set are set to their values exactly (through `J` they carry the rounding
+//!    of `|x|`).
+//! 7. Verification: the optimum must be feasible to the feasibility tolerance (plus the
+//!    rounding of `a'x`), every member of the working set active, and the multipliers' signs,
+//!    stationarity and complementarity within 1e-6 of the data's scale ([`Kkt`]). If not, up
+//!    to two steps of iterative refinement (the members' residuals, then a Newton step on the
+//!    working set cut by the ratio test) and, if the multipliers are what fails, a
+//!    least-squares refit of them on the members' own normals; failing that, steps 2-6 run
+//!    once more from its working set, and a second failure is a
+//!    [`Status::NumericalBreakdown`]. Only badly scaled or ill-conditioned problems get here
+//!    (iterates of size 1e283 on the way to an optimum of size 1e5 lose it to cancellation;
+//!    at condition 1e13, `R^-1 J1'g` loses the multipliers); the check costs a few
+//!    comparisons when the residuals are within `1e-6 (1 + |c|)`.
 
 //! ## What appendix D leaves out
 //!

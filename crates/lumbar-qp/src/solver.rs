@@ -307,7 +307,7 @@ impl ActiveSetSolver {
             None => self.ws.run(problem, &self.settings, working_set),
             Some((scaled, eq, ineq)) => {
                 let status = self.ws.run(&scaled, &self.settings, working_set);
-                self.ws.rows_unscaled(problem, &eq, &ineq, status)
+                self.ws.rows_unscaled(&scaled, problem, &eq, &ineq, status)
             }
         };
         self.ws.status = Some(status);
@@ -2086,35 +2086,36 @@ impl Workspace {
         self.kkt_residuals(pb);
     }
 
-    /// Back to the rows as given after a solve of `rows_equilibrated`'s problem (`eq`,
-    /// `ineq` its factors): the multipliers times the factors, the residuals and the
-    /// Kuhn-Tucker residuals recomputed on `pb`, and an infeasible answer's violation measured
-    /// on `pb`'s rows at the same point. `x`, the objective and the working set are the same.
-    /// An optimum is verified again in `pb`'s units (`kkt_verified`: the scale of the
-    /// multipliers changed), with the multipliers refitted on `pb`'s normals if it fails,
-    /// and is a breakdown if that fails too.
-    fn rows_unscaled(&mut self, pb: &Problem, eq: &[f64], ineq: &[f64], status: Status) -> Status {
+    /// Back to the rows as given (`pb`) after a solve of `rows_equilibrated`'s problem
+    /// (`scaled`; `eq`, `ineq` its factors): `unscale`, and an infeasible answer's violation
+    /// measured in `pb`'s units at the same point. `x`, the objective and the working set are
+    /// the same. An optimum is verified again in `pb`'s units (`kkt_verified`: the scale of
+    /// the multipliers changed), with the multipliers refitted if it fails (on the scaled
+    /// rows: a column's scale does not change a least-squares fit), and is a breakdown if
+    /// that fails too.
+    fn rows_unscaled(
+        &mut self,
+        scaled: &Problem,
+        pb: &Problem,
+        eq: &[f64],
+        ineq: &[f64],
+        status: Status,
+    ) -> Status {
         match status {
             Status::NotPositiveDefinite { .. } | Status::NumericalBreakdown => return status,
             Status::Optimal | Status::Infeasible { .. } | Status::IterationLimit { .. } => {}
         }
-        for (l, f) in self.mult_eq.iter_mut().zip(eq) {
-            *l *= f;
-        }
-        for (l, f) in self.mult_ineq.iter_mut().zip(ineq) {
-            *l *= f;
-        }
-        self.residuals(pb);
-        self.kkt_residuals(pb);
+        self.unscale(pb, eq, ineq);
         match status {
             Status::Infeasible { .. } => Status::Infeasible {
                 violation: self.kkt.primal,
             },
             Status::Optimal if !self.kkt_verified(pb) => {
-                if self.least_squares_multipliers(pb) {
+                if self.least_squares_multipliers(scaled) {
                     self.working_set.clear();
                     self.clear_multipliers();
-                    self.finish(pb, true);
+                    self.finish(scaled, true);
+                    self.unscale(pb, eq, ineq);
                 }
                 if self.kkt_verified(pb) {
                     Status::Optimal
@@ -2124,6 +2125,26 @@ impl Workspace {
             }
             other => other,
         }
+    }
+
+    /// The multipliers of the scaled rows times their factors, their residuals (fresh, as
+    /// `finish` left them on the scaled rows) over the factors, and `kkt` from them on `pb`:
+    /// a residual recomputed from `pb`'s rows of 1e300 at |x| = 1e8 would overflow.
+    fn unscale(&mut self, pb: &Problem, eq: &[f64], ineq: &[f64]) {
+        let me = self.me;
+        for (l, f) in self.mult_eq.iter_mut().zip(eq) {
+            *l *= f;
+        }
+        for (l, f) in self.mult_ineq.iter_mut().zip(ineq) {
+            *l *= f;
+        }
+        for (r, f) in self.res[..me].iter_mut().zip(eq) {
+            *r /= f;
+        }
+        for (r, f) in self.res[me..].iter_mut().zip(ineq) {
+            *r /= f;
+        }
+        self.kkt_residuals(pb);
     }
 
     /// `kkt` from the residuals `res`, the multipliers by family and `g = Gx + c` (in the

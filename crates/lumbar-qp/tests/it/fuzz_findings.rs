@@ -200,14 +200,15 @@ fn row_distances_within(p: &Problem, s: &ActiveSetSolver, tol: f64) -> bool {
     let x = s.x();
     let xs = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let dist = |a: lumbar_qp::faer::RowRef<'_, f64>, b: f64, eq: bool| {
-        let ax: f64 = a.iter().zip(x.iter()).map(|(a, x)| a * x).sum();
+        // the row over |a| first: a'x itself overflows for rows of 1e300 at |x| = 1e8
         let an = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let r = if eq {
-            (ax - b).abs()
+        let s = if an == 0.0 { 1.0 } else { an };
+        let ax: f64 = a.iter().zip(x.iter()).map(|(a, x)| (a / s) * x).sum();
+        if eq {
+            (ax - b / s).abs()
         } else {
-            (b - ax).max(0.0)
-        };
-        if an == 0.0 { r } else { r / an }
+            (b / s - ax).max(0.0)
+        }
     };
     let (ae, ai) = (p.equality_matrix(), p.inequality_matrix());
     (0..ae.nrows()).all(|i| dist(ae.row(i), p.equality_rhs()[i], true) <= tol * (1.0 + xs))
@@ -903,4 +904,30 @@ fn a_linear_term_of_3e76_beside_rows_of_1e_300_is_solved() {
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
     assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+}
+
+/// fuzz/seeds/qp_solve/residual-of-rows-1e300-overflows (this session's second 600 s run):
+/// six variables, four rows with coefficients of 1e300, an optimum at |x| = 1.6e8. Reported
+/// `Optimal` with `kkt().primal` infinite: the rows were solved scaled to 1 (finding 31), but
+/// their residuals were then recomputed from the rows of 1e300, and `a'x` (1e300 x 1.6e8,
+/// six terms) overflowed.
+/// Original failure (fuzz target `qp_solve`): `Kkt { primal: inf, dual: 0.0, complementarity:
+/// 7.104316513183199e-9, stationarity: 4.964903738136073e-9 }`.
+///
+/// Root cause and fix: the residuals of scaled rows are now the scaled residuals over the
+/// factors (exact, finite: 1.3e-8 x 2^997 = 1.7e292 at most here), not recomputed.
+#[test]
+fn the_residuals_of_rows_of_1e300_at_x_of_1e8_are_finite() {
+    let text = r#"{ "n": 6, "hessian": [ [ 0.7443291058064564, 0.0, 0.0, 4.0174699346884033e-10, 4.0174699346884033e-10, 4.0174699346884033e-10 ], [ 0.0, 4.656612875245797e-10, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.7443291371427222, 0.43137255903589083, 4.017470019256173e-10, 4.017470019256173e-10 ], [ 4.0174699346884033e-10, 0.0, 0.43137255903589083, 0.2500000011641532, 2.3283064452123137e-10, 2.3283064452123137e-10 ], [ 4.0174699346884033e-10, 0.0, 4.017470019256173e-10, 2.3283064452123137e-10, 4.656612886087819e-10, 1.1715671846354933e-14 ], [ 4.0174699346884033e-10, 0.0, 4.017470019256173e-10, 2.3283064452123137e-10, 1.1715671846354933e-14, 1.0983661952434375e-9 ] ], "linear": [ 0.00003051711247792333, -2.5611370813851883e-8, -0.14117647108676679, -0.14117647108676679, -0.14117647108676679, -0.14117647108676679 ], "constant": 0.0, "inequalities": { "matrix": [ [ -0.14117647108676679, -0.14117647108676679, -0.14117647108676679, -0.14117647108676679, -0.14117647108676679, -2.3283064376228985e-9 ], [ 1e+300, -1e+300, -0.00493259821316814, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10 ], [ 0.4687417743116346, -0.4452819528269032, 1e+300, 1e+300, -0.0, 1e+300 ], [ 1e+300, 1e+300, 1e+300, 1e+300, 1e+300, 1e+300 ], [ 1e+300, -1e+300, 1e+300, 1e+300, 1e+300, 1e+300 ], [ 1e+300, 1e+300, 1e+300, 1e+300, 1e+300, 1e+300 ] ], "lower": [ 0.30588235301239525, -4.656612875245797e-10, 1e+300, 1e+300, 1e+300, -1e+300 ] } }"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let k = s.kkt();
+    assert!(k.primal.is_finite(), "{k:?}");
+    assert!(passes_the_targets_check(&p, &s), "{k:?}");
+    assert!(row_distances_within(
+        &p,
+        &s,
+        Settings::default().feasibility_tolerance
+    ));
 }
