@@ -96,6 +96,10 @@ const DEPENDENT_ROUNDING: f64 = 1e-14;
 const KKT_VERIFY: f64 = 1e-6;
 /// Zero-length steps in a row before the anti-cycling (Bland) rule takes over.
 const DEGENERATE_RUN: usize = 3;
+/// Stationary points in a row whose objective does not fall below the least seen by more
+/// than `STALL_TINY (1 + |f|)` before phase 2 stops cycling (`phase2`).
+const STALLS: usize = 8;
+const STALL_TINY: f64 = 1e-14;
 /// Residuals are recomputed from scratch (not updated) every this many iterations.
 const REFRESH_EVERY: usize = 32;
 
@@ -1924,6 +1928,10 @@ impl Workspace {
         let n = self.n;
         let dep = st.dependency_tolerance;
         let mut degenerate = 0usize;
+        // the least objective at a stationary point so far, and how many stationary points in
+        // a row (each about to release a constraint) have not gone below it
+        let mut least = f64::INFINITY;
+        let mut stalls = 0usize;
         self.clear_skips();
         loop {
             if self.iterations >= st.max_iterations {
@@ -1955,6 +1963,29 @@ impl Workspace {
                         return Status::Optimal;
                     }
                     Some(q) => {
+                        // In exact arithmetic the objective falls from one stationary point to
+                        // the next (appendix D); when rounding decides the multipliers' signs
+                        // (G's pivots 1e-13 of its diagonal) it need not, and the releases
+                        // cycle (5,000 iterations between two vertices and a point at 4e12).
+                        // After STALLS such points (zero-length steps aside) the current one is handed to the
+                        // verification, which accepts it only if its negative multiplier is
+                        // rounding (`kkt_verified`).
+                        let n = self.n;
+                        let f = 0.5
+                            * (dot(&self.x[..n], &self.g[..n]) / self.gsig
+                                + dot(&self.x[..n], &pb.linear));
+                        if f < least - STALL_TINY * (1.0 + f.abs()) {
+                            least = f;
+                            stalls = 0;
+                        } else if degenerate == 0 {
+                            // (a zero-length step leaves f as it was by construction: the
+                            // degenerate run and Bland's rule deal with those)
+                            stalls += 1;
+                            if stalls >= STALLS {
+                                self.lam_current = true;
+                                return Status::Optimal;
+                            }
+                        }
                         self.release(pb, q);
                         self.iterations += 1;
                         self.clear_skips();

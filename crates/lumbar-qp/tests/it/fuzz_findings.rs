@@ -931,3 +931,34 @@ fn the_residuals_of_rows_of_1e300_at_x_of_1e8_are_finite() {
         Settings::default().feasibility_tolerance
     ));
 }
+
+/// fuzz/seeds/qp_solve/releases-cycle-hessian-pivot-1e-13 (this session's contract run, after
+/// 520 s): G with a pivot 1.3e-13 of its diagonal (just above the not-positive-definite
+/// threshold, 1e-14), two rows. Reported `IterationLimit { phase: Minimise }` after 5,000
+/// iterations: phase 2 cycled between the vertex of both rows, the minimiser on one row (at
+/// |x| = 4e12) and the empty working set, each release decided by a multiplier whose sign is
+/// rounding.
+/// Original failure (fuzz target `qp_solve`): `the solver answered IterationLimit { phase:
+/// Minimise }`.
+///
+/// Root cause: appendix D's method relies on the objective falling from one stationary point
+/// to the next, which rounding does not guarantee. Phase 2 now hands the current point to the
+/// verification after 8 stationary points in a row (zero-length steps aside) whose objective
+/// does not fall below the least seen; here it fails the dual check, the restart stalls the
+/// same way, and the answer is a `NumericalBreakdown` after a few dozen iterations, which
+/// the target accepts (the pivots prove cond(G) > 1e10).
+#[test]
+fn releases_that_cycle_on_rounding_stop_before_the_iteration_limit() {
+    let text = r#"{ "n": 6, "hessian": [ [ 0.5787927722802866, 0.4302019661594698, 0.42961282907661363, 0.43210290236011323, 0.2685121108516793, -0.20512789503262438 ], [ 0.4302019661594698, 0.31978938423105047, 0.316166532769214, 0.31801909393934097, 0.20106751305381373, -0.15097707341499278 ], [ 0.42961282907661363, 0.316166532769214, 0.9566684800446608, 0.8216957023909319, 0.04871661776025599, -0.10353783715098369 ], [ 0.43210290236011323, 0.31801909393934097, 0.8216957023909319, 1.47869875641213, 0.04995550725038944, 0.11251835661305176 ], [ 0.2685121108516793, 0.20106751305381373, 0.04871661776025599, 0.04995550725038944, 0.19567864907732876, -0.024051282348877476 ], [ -0.20512789503262438, -0.15097707341499278, -0.10353783715098369, 0.11251835661305176, -0.024051282348877476, 0.5175121839641414 ] ], "linear": [ 0.0, 0.0, 0.0, 1e-300, -0.0073242192190718924, -4.656612875245797e-10 ], "constant": 0.0, "inequalities": { "matrix": [ [ 0.7600183681398716, -0.006433793812260867, -4.656612875245797e-10, -5.681067707799872e-8, -4.656612875245797e-10, -4.656612875245797e-10 ], [ 0.0, 0.0, 0.0, -0.007812495347025104, -4.656612875245797e-10, 1.1874362831876782e-7 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ] ], "lower": [ 0.0078124995379766915, 0.0, 0.0, 0.0, 0.0, 0.0 ] } }"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    let status = s.solve(&p).unwrap();
+    assert!(
+        matches!(status, Status::Optimal | Status::NumericalBreakdown),
+        "{status:?}"
+    );
+    if status == Status::Optimal {
+        assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    }
+    assert!(s.iterations() <= 200, "{} iterations", s.iterations());
+}
