@@ -75,6 +75,9 @@ pub struct Problem {
     pub(crate) ineq_unit: Vec<(usize, f64)>,
     pub(crate) lower: Vec<f64>,
     pub(crate) upper: Vec<f64>,
+    /// Every row's largest coefficient is 0 or within `[2^-40, 2^40]`: nothing for
+    /// `rows_equilibrated` to scale (kept with the rows, so that a solve checks one flag).
+    pub(crate) rows_in_band: bool,
 }
 
 /// Relative asymmetry of `G` accepted (and removed by symmetrising): far above the rounding
@@ -140,6 +143,15 @@ fn row_factors<'a>(normals: &'a [f64], rhs: &'a [f64], n: usize) -> impl Iterato
         .chunks_exact(n.max(1))
         .zip(rhs)
         .map(|(a, &b)| row_factor(a, b))
+}
+
+/// Whether every normal (one of length `n` after another) has its largest coefficient 0 or
+/// within `[2^-40, 2^40]`.
+fn in_band(normals: &[f64], n: usize) -> bool {
+    normals.chunks_exact(n.max(1)).all(|a| {
+        let big = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        big == 0.0 || (2f64.powi(-40)..=2f64.powi(40)).contains(&big)
+    })
 }
 
 /// The power of 2 that `rows_equilibrated` scales the row `a'x >= b` (or `= b`) by.
@@ -218,6 +230,7 @@ impl Problem {
             hessian,
             linear,
             constant: 0.0,
+            rows_in_band: true,
             eq_normals: Vec::new(),
             eq_rhs: Vec::new(),
             eq_norms: Vec::new(),
@@ -259,6 +272,7 @@ impl Problem {
         self.eq_normals = transposed(matrix);
         self.eq_norms = row_norms(&self.eq_normals, n);
         self.eq_rhs = rhs;
+        self.rows_in_band = in_band(&self.eq_normals, n) && in_band(&self.ineq_normals, n);
         Ok(self)
     }
 
@@ -296,6 +310,7 @@ impl Problem {
             .map(|k| matrix[(k % rows, k / rows)])
             .collect();
         self.ineq_lower = lower;
+        self.rows_in_band = in_band(&self.eq_normals, n) && in_band(&self.ineq_normals, n);
         Ok(self)
     }
 
@@ -451,10 +466,13 @@ impl Problem {
     /// original's. Rows of 1e-300 beside a Hessian scaled up to 1 would otherwise have
     /// multipliers past f64.
     pub(crate) fn rows_equilibrated(&self) -> Option<(Problem, Vec<f64>, Vec<f64>)> {
+        if self.rows_in_band {
+            return None;
+        }
         let n = self.n();
         let eq = || row_factors(&self.eq_normals, &self.eq_rhs, n);
         let ineq = || row_factors(&self.ineq_normals, &self.ineq_lower, n);
-        // checked before anything is allocated: a solve must not allocate in the common case
+        // (a right-hand side near f64's limit can leave every factor at 1)
         if eq().chain(ineq()).all(|f| f == 1.0) {
             return None;
         }
