@@ -178,10 +178,7 @@ fn a_row_of_1e300_whose_dependency_test_overflowed_is_solved_once_rows_are_scale
         "linear": [-17.986632891924415, -0.0004656612875245797],
         "inequalities": {"matrix": [[0.19697472462289722, 0.0], [0.0, 0.0], [-1e+300, 214224.65528092562]],
                          "lower": [0.0, -868849.5349459581, -406993.6985182547]}}"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let (p, s) = verified_optimum(text);
     let x = s.x();
     assert!((x[1] / (0.0004656612875245797 / 36247096803.81621) - 1.0).abs() < 1e-12);
     assert!(x[0].abs() <= 67.7 * f64::EPSILON, "{x:?}");
@@ -456,10 +453,7 @@ fn a_vertex_of_fixed_variables_on_a_nearly_singular_hessian_is_refined() {
 #[test]
 fn a_verification_tolerance_that_overflowed_passes_no_infeasible_point() {
     let text = r#"{"n": 6, "hessian": [[0.7443291058064564, 0.0, 0.0, 0.0, 4.0174699346884033e-10, 4.0174699346884033e-10], [0.0, 4.656612875245797e-10, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 4.656612875245797e-10, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 4.656612875245797e-10, 0.0, 0.0], [4.0174699346884033e-10, 0.0, 0.0, 0.0, 7.083173592040008e-06, -1.2789682519419345e-13], [4.0174699346884033e-10, 0.0, 0.0, 0.0, -1.2789682519419345e-13, 4.656612888256223e-10]], "linear": [-4.656612875245797e-10, -0.06250000049476512, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10], "inequalities": {"matrix": [[-4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -3.0430965139731283e-05, -4.656612875245797e-10], [-4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -0.06274509479419565, 1e+300, 1e+300], [1e+300, 1e+300, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10]], "lower": [-4.656612875245797e-10, 1e+300, 0.0078124995379766915]}}"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let (p, s) = verified_optimum(text);
     assert!(
         row_distances_within(&p, &s, Settings::default().feasibility_tolerance),
         "{:?}",
@@ -638,6 +632,16 @@ fn a_hessian_with_a_pivot_of_3e_13_gives_a_stationary_optimum() {
     assert!(k.stationarity <= 1e-6 * (5.5 + 0.74 * 11.3), "{k:?}");
 }
 
+/// The problem of a QP file solved by a default solver, asserted `Optimal` and passing the
+/// target's Kuhn-Tucker check.
+fn verified_optimum(text: &str) -> (Problem, ActiveSetSolver) {
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    (p, s)
+}
+
 /// The target's Kuhn-Tucker check (fuzz_targets/qp_solve.rs), written out: dual, stationarity
 /// and complementarity within 1e-6 of the data's largest magnitudes (`b` with finite bounds).
 fn passes_the_targets_check(p: &Problem, s: &ActiveSetSolver) -> bool {
@@ -691,10 +695,7 @@ fn passes_the_targets_check(p: &Problem, s: &ActiveSetSolver) -> bool {
 #[test]
 fn an_optimum_1e_13_off_a_vertex_of_a_hessian_of_1e12_is_refined() {
     let text = r#"{ "n": 6, "hessian": [ [ 135886197680.3156, 135886195963.02301, -2.00323889535453e-158, -280445982616.7428, 0.0, -138786514463.31555 ], [ 135886195963.02301, 141034608461.37665, -54588139183.48483, -225857839923.99225, -67562494741.5693, -165799200158.00372 ], [ -2.00323889535453e-158, -54588139183.48483, 1157585545978.3818, -578792772634.5544, -5640620080.951782, 780667060241.5953 ], [ -280445982616.7428, -225857839923.99225, -578792772634.5544, 1157585545269.8462, -716358612740.7542, 18824195.03918457 ], [ 0.0, -67562494741.5693, -5640620080.951782, -716358612740.7542, 3269508224359.5127, -1181590975429.8877 ], [ -138786514463.31555, -165799200158.00372, 780667060241.5953, 18824195.03918457, -1181590975429.8877, 1934361847972.9136 ] ], "linear": [ 743.6713207250793, 0.0, -0.0, 0.0, 0.0, 0.0 ], "constant": 0.0, "inequalities": { "matrix": [ [ 2899.169457563744, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 ] ], "lower": [ 0.0, 0.0, 0.0, 0.0 ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let (_, s) = verified_optimum(text);
     let lam = 743.6713207250793 / 2899.169457563744;
     assert!((s.multipliers().inequalities[0] / lam - 1.0).abs() < 1e-12);
     assert!(s.x().iter().all(|v| v.abs() < 1e-15), "{:?}", s.x());
@@ -717,10 +718,7 @@ fn an_optimum_1e_13_off_a_vertex_of_a_hessian_of_1e12_is_refined() {
 #[test]
 fn multipliers_beside_a_linear_term_of_1e300_have_the_right_sign() {
     let text = r#"{ "n": 4, "hessian": [ [ 0.5435647315602448, 0.45139620759685806, -3.4331736422386404e-10, -3.4331736422386404e-10 ], [ 0.45139620759685806, 0.9183906613802633, -6.284112533071479e-10, -8.611206523449949e-8 ], [ -3.4331736422386404e-10, -6.284112533071479e-10, 4.65661288175101e-10, 5.464378954416042e-17 ], [ -3.4331736422386404e-10, -8.611206523449949e-8, 5.464378954416042e-17, 4.656748407022697e-10 ] ], "linear": [ -4.656612875245797e-10, 0.7372741697995338, 1e+300, 0.7372549771039071 ], "constant": 0.0, "equalities": { "matrix": [ [ -0.7921640438922514, -0.7921568633951978, 1e-300, 0.0 ] ], "rhs": [ 0.0 ] }, "inequalities": { "matrix": [ [ 0.0, 0.0, 3.7921287488141965e+146, -0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 1e-300, 0.741210937379492, 0.7372549021324398, -0.3764705887886093 ], [ 0.7421874249084794, -6.274320188106187e-6, 0.7372549021324398, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ] ], "lower": [ 0.0, 0.0, 0.7372530697552734, 0.0, 0.0, 0.0 ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let (_, s) = verified_optimum(text);
     let lam0 = 1e300 / 3.7921287488141965e146;
     assert!((s.multipliers().inequalities[0] / lam0 - 1.0).abs() < 1e-9);
 }
@@ -738,10 +736,7 @@ fn multipliers_beside_a_linear_term_of_1e300_have_the_right_sign() {
 #[test]
 fn a_hessian_and_a_row_of_1e_300_are_solved() {
     let text = r#"{ "n": 2, "hessian": [ [ 1e-300, 0.0 ], [ 0.0, 1e-300 ] ], "linear": [ 1e-300, 0.9523003105783371 ], "constant": 0.0, "inequalities": { "matrix": [ [ 1e-300, 1e-300 ] ], "lower": [ 1e-300 ] }, "bounds": { "lower": [ -0.9453125572508725, null ], "upper": [ null, null ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let (_, s) = verified_optimum(text);
     let half = 0.9523003105783371 / 2e-300;
     let x = s.x();
     assert!((x[0] / half - 1.0).abs() < 1e-12 && (x[1] / -half - 1.0).abs() < 1e-12);
@@ -762,10 +757,7 @@ fn a_hessian_and_a_row_of_1e_300_are_solved() {
 #[test]
 fn a_row_of_4e149_beside_rows_of_1_does_not_cycle() {
     let text = r#"{ "n": 4, "hessian": [ [ 0.5435647315602448, 0.5435547608150091, -3.4331736422386404e-10, 0.5435547608150091 ], [ 0.5435547608150091, 0.5435691217091072, 1.2196538386532257e-7, 0.5435447907206103 ], [ -3.4331736422386404e-10, 1.2196538386532257e-7, 0.5493936547714879, -6.884527598519275e-10 ], [ 0.5435547608150091, 0.5435447907206103, -6.884527598519275e-10, 0.5435447911848851 ] ], "linear": [ -0.001770019997735517, -0.3803892365565473, -0.7921568387151495, 0.7058823531055275 ], "constant": 0.0, "inequalities": { "matrix": [ [ 0.8074448303354181, 0.7372549021324398, 0.07230739205717453, 4.091632977071168e+149 ], [ 0.7372549021324398, 0.7372549021324398, -1.396983862573739e-7, 0.7372549021324398 ], [ 0.0731923622420022, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ] ], "lower": [ 0.7372549021324398, 0.7372549021324398, 0.0, 0.0, 0.0, 0.0 ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let (p, s) = verified_optimum(text);
     assert!(
         row_distances_within(&p, &s, Settings::default().feasibility_tolerance),
         "{:?}",
@@ -788,10 +780,7 @@ fn a_row_of_4e149_beside_rows_of_1_does_not_cycle() {
 #[test]
 fn a_bound_in_the_working_set_holds_exactly_beside_x_of_1e74() {
     let text = r#"{ "n": 4, "hessian": [ [ 0.5182155931618062, 0.14173757443899368, 4.3478614497505236e-8, -0.14634831215023797 ], [ 0.14173757443899368, 0.6599308379057013, 0.14117651451311214, -0.004610536698805845 ], [ 4.3478614497505236e-8, 0.14117651451311214, 0.5459813566702957, 0.20516066502078134 ], [ -0.14634831215023797, -0.004610536698805845, 0.20516066502078134, 0.8112322614498901 ] ], "linear": [ -0.37646999274216125, 0.014154411393289646, -2.877773982509086e+76, -0.002502474003705417 ], "constant": 0.0, "inequalities": { "matrix": [ [ -1.1175870900589913e-7, -4.656612875245797e-10, 0.3058517027207891, -0.29803921622132845 ], [ -0.29803921622132845, -0.29803921622132845, -0.2980392870018442, -0.29803921622132845 ], [ -1.8160790213458608e-8, -4.656612875245797e-10, -8.894130591719472e-8, -4.656612875245797e-10 ] ], "lower": [ 0.32696078406970985, -0.29803921622132845, -0.3764706828521894 ] }, "bounds": { "lower": [ -0.3764705887886093, -0.06625622700259845, 0.0, null ], "upper": [ 0.22614616864647072, -4.656612875245797e-10, null, null ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let (p, s) = verified_optimum(text);
     assert!(row_distances_within(
         &p,
         &s,
@@ -816,10 +805,7 @@ fn a_bound_in_the_working_set_holds_exactly_beside_x_of_1e74() {
 #[test]
 fn a_bound_component_below_the_step_threshold_still_blocks() {
     let text = r#"{ "n": 4, "hessian": [ [ 1.2494470842001109, 0.5222700949594498, -3.4331736422386404e-10, -3.4331736422386404e-10 ], [ 0.5222700949594498, 1.2077163789353573, -3.275706783529133e-10, 1.2491888497842087e-7 ], [ -3.4331736422386404e-10, -3.275706783529133e-10, 0.7058823531055275, 3.6888565565538346e-10 ], [ -3.4331736422386404e-10, 1.2491888497842087e-7, 3.6888565565538346e-10, 1.8316546613418248 ] ], "linear": [ 0.7372559731534012, 0.7372549021324398, 0.7372549021324398, 0.7372549021324398 ], "constant": 0.0, "equalities": { "matrix": [ [ 0.7382314217920561, 0.7372549021324398, 0.7371323531200794, -0.00001926813275519206 ] ], "rhs": [ -4.656612875245797e-10 ] }, "inequalities": { "matrix": [ [ -4.656612875245797e-10, -4.656612875245797e-10, -0.7607842691991406, -0.7646905643701044 ], [ -0.0, -0.0, -0.0, -0.0 ], [ -0.0, -0.0, 0.741210937379492, 0.7372549021324398 ] ], "lower": [ 0.8207720591783394, -0.0, -4.656612875245797e-10 ] }, "bounds": { "lower": [ 0.7372545002667487, null, -4.656612875245797e-10, -0.000029683578773254332 ], "upper": [ null, -4.656612875245797e-10, -4.656612875245797e-10, -4.656612875245797e-10 ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    let (_, s) = verified_optimum(text);
     let x = s.x();
     assert!(
         x[3] >= -2.9683578773254332e-5 && x[3] <= -4.656612875245797e-10,
@@ -842,10 +828,7 @@ fn a_bound_component_below_the_step_threshold_still_blocks() {
 #[ignore = "open (issue 8 fuzzing): G of condition about 1e9 ends as a NumericalBreakdown; see docs/reliability.md"]
 fn a_hessian_of_condition_1e9_gives_a_verified_optimum() {
     let text = r#"{ "n": 4, "hessian": [ [ 0.5435647315602448, 0.5222700949594498, -3.4331736422386404e-10, -3.4331736422386404e-10 ], [ 0.5222700949594498, 0.5018457043322441, -3.27073298437418e-10, -3.27073298437418e-10 ], [ -3.4331736422386404e-10, -3.27073298437418e-10, 4.65661288175101e-10, 6.505213040971478e-19 ], [ -3.4331736422386404e-10, -3.27073298437418e-10, 6.505213040971478e-19, 4.656612883919414e-10 ] ], "linear": [ -4.656612875245797e-10, -4.656612875245797e-10, -0.006500244609313199, 0.054687499559804564 ], "constant": 0.0, "inequalities": { "matrix": [ [ -4.656612875245797e-10, -4.656612875245797e-10, 0.7421874998799467, 0.7372549021324398 ], [ 0.7382314217920561, 0.7372549021324398, 0.7371323531200794, 0.7372549021324398 ], [ -0.0, -0.0, -0.0, -0.0 ] ], "lower": [ 0.7372549021324398, 0.7372549021324398, -0.0 ] }, "bounds": { "lower": [ -0.0, null, -0.0, -0.0 ], "upper": [ null, null, -0.0, -0.0 ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    verified_optimum(text);
 }
 
 /// fuzz/seeds/qp_solve/open-optimum-near-the-f64-limit (a 600 s run of this session): the
@@ -860,10 +843,7 @@ fn a_hessian_of_condition_1e9_gives_a_verified_optimum() {
 #[ignore = "open (issue 8 fuzzing): an optimum of size 1e148 (objective 1e296) ends as a NumericalBreakdown; see docs/reliability.md"]
 fn an_optimum_of_size_1e148_is_found() {
     let text = r#"{ "n": 4, "hessian": [ [ 0.9513501501909967, 0.14173943024607422, 0.14173010422284216, 0.14173010422284216 ], [ 0.14173943024607422, 0.9513688028511251, 0.14173943024607422, 0.14173943024607422 ], [ 0.14173010422284216, 0.14173943024607422, 1.234810358636681, 0.5398042834785861 ], [ 0.14173010422284216, 0.14173943024607422, 0.5398042834785861, 1.6813795786566588 ] ], "linear": [ -0.0, -0.0, -0.7372549025981011, -0.0 ], "constant": 0.0, "equalities": { "matrix": [ [ 0.737132807605496, 0.23725502110889882, -0.5803921700363942, -5.802519778458978e-50 ] ], "rhs": [ 1.1080193519753038e+148 ] }, "inequalities": { "matrix": [ [ -0.7450980705884742, 0.0, 0.0, 0.0 ], [ 0.0, 0.0, 0.0, 0.0 ], [ 0.0, -0.3764705887886093, 0.7058900123023847, 1e-300 ] ], "lower": [ 0.0, 0.0, -0.7058823884957853 ] }, "bounds": { "lower": [ 3.733181725076002e-6, null, null, null ], "upper": [ null, null, null, null ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    verified_optimum(text);
 }
 
 /// fuzz/seeds/qp_solve/open-nearly-parallel-equalities-x-1e49 (a 600 s run of this
@@ -900,10 +880,7 @@ fn nearly_parallel_equalities_needing_x_of_1e49_are_decided() {
 #[ignore = "open (issue 8 fuzzing): a linear term of 3e76 beside rows of 1e-300 ends as a NumericalBreakdown; see docs/reliability.md"]
 fn a_linear_term_of_3e76_beside_rows_of_1e_300_is_solved() {
     let text = r#"{ "n": 6, "hessian": [ [ 0.8788624387164701, 0.14173943024607422, 0.14173010422284216, 0.14173010422284216, -0.27885813188528397, 0.2982264640212816 ], [ 0.14173943024607422, 0.8788810913765985, 0.14173943024607422, 0.14173943024607422, -0.27887648110918856, 0.2982460877063634 ], [ 0.14173010422284216, 0.14173943024607422, 1.162322630332608, 0.4016608938404921, -0.833967689592529, 0.5964501885079015 ], [ 0.14173010422284216, 0.14173943024607422, 0.4016608938404921, 1.2609153594777318, -1.0654589267857022, 0.5964501945323923 ], [ -0.27885813188528397, -0.27887648110918856, -0.833967689592529, -1.0654589267857022, 3.459973040692112, -0.8482192225248325 ], [ 0.2982264640212816, 0.2982460877063634, 0.5964501885079015, 0.5964501945323923, -0.8482192225248325, 2.6818715800560784 ] ], "linear": [ -0.3764705887886093, 0.42040441158246455, -2.8777739825029324e+76, -0.6509752504764941, 0.7372549547521653, 0.7372549021324398 ], "constant": 0.0, "equalities": { "matrix": [ [ 7.434748116617439e-6, 0.0, 0.0, 0.0, 0.0, 0.0 ] ], "rhs": [ 0.7372549021324398 ] }, "inequalities": { "matrix": [ [ 0.7372587168297072, 0.7372549021324398, 0.7372445309242441, 0.7372549021324398, 0.7372549021324398, 0.7372549021324398 ], [ 0.7372549021324398, -0.3764705887886093, -0.0, 0.0, 0.7415162100184318, 4.0046870727113854e-8 ], [ 0.4375305480498497, 0.7058823531055275, 0.7371323531200794, -0.3764705887886093, 0.42040441158246455, -6.277445015133625e+66 ] ], "lower": [ 0.7372549021324398, 0.0, -0.39215686330206545 ] }, "bounds": { "lower": [ -5.74486330419074e-6, -0.0, null, null, null, null ], "upper": [ 0.30588235301239525, null, null, null, 0.7372456792449792, null ] } }"#;
-    let p = lumbar_qp::file::problem_from_json(text).unwrap();
-    let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
-    assert!(passes_the_targets_check(&p, &s), "{:?}", s.kkt());
+    verified_optimum(text);
 }
 
 /// fuzz/seeds/qp_solve/residual-of-rows-1e300-overflows (this session's second 600 s run):
