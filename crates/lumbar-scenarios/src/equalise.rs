@@ -43,6 +43,48 @@ pub struct Equalisation {
     pub scan_points: usize,
 }
 
+/// The most scan points a protocol may ask for: each is a QP solve (1,000 take a few
+/// milliseconds a point).
+pub const MAX_SCAN_POINTS: usize = 1000;
+
+impl Equalisation {
+    /// What is wrong with the protocol's numbers, in words naming the field and its value: the
+    /// tolerance, bracket and thesis range must be finite and > 0, the spread and the L5/S1
+    /// fraction finite, and the scan 2 to [`MAX_SCAN_POINTS`] points. `None` if nothing is.
+    pub fn problem(&self) -> Option<String> {
+        for (name, v) in [
+            ("tolerance", self.tolerance),
+            ("bracket", self.bracket),
+            ("thesis_range", self.thesis_range),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Some(format!("equalise.{name} is {v}; it must be a number > 0"));
+            }
+        }
+        for (name, v) in [("spread", self.spread), ("l5_fraction", self.l5_fraction)] {
+            if !v.is_finite() {
+                return Some(format!("equalise.{name} is {v}; it must be finite"));
+            }
+        }
+        if !(2..=MAX_SCAN_POINTS).contains(&self.scan_points) {
+            return Some(format!(
+                "equalise.scan_points is {}; give 2 to {MAX_SCAN_POINTS} (each is a QP solve)",
+                self.scan_points
+            ));
+        }
+        None
+    }
+
+    /// Checks the protocol's numbers ([`Equalisation::problem`]).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Scenario`] naming the field and its value.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.problem()
+            .map_or(Ok(()), |p| Err(ScenarioError::Scenario(p)))
+    }
+}
+
 impl Default for Equalisation {
     fn default() -> Self {
         Equalisation {
@@ -114,6 +156,7 @@ pub fn equalise(
     t_lim: Option<Pounds>,
     protocol: &Equalisation,
 ) -> Result<EqualisedPoint, ScenarioError> {
+    protocol.validate()?;
     let start = responder.solves();
     let limit = prepared.posture.reaction_fraction_limit();
     let bracket = protocol.bracket.min(limit);
@@ -137,7 +180,7 @@ pub fn equalise(
         }
     };
 
-    let n = protocol.scan_points.max(2);
+    let n = protocol.scan_points;
     let xs: Vec<f64> = (0..n)
         .map(|i| -bracket + 2.0 * bracket * i as f64 / (n - 1) as f64)
         .collect();

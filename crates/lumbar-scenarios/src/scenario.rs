@@ -106,6 +106,21 @@ impl Scenario {
                 )));
             }
         }
+        // An equalisation protocol's numbers (found by the scenario_toml fuzz target: a scan of
+        // 2^64 - 1 points was a capacity-overflow panic).
+        let reactions = std::iter::once(("reaction".to_string(), &s.reaction)).chain(
+            s.case
+                .iter()
+                .enumerate()
+                .filter_map(|(i, c)| Some((format!("case[{i}].reaction"), c.reaction.as_ref()?))),
+        );
+        for (field, r) in reactions {
+            if let Reaction::Equalise(q) = r
+                && let Some(problem) = q.problem()
+            {
+                return Err(ScenarioError::Scenario(format!("{field}: {problem}")));
+            }
+        }
         Ok(s)
     }
 }

@@ -484,33 +484,8 @@ impl SweepSpec {
         match &self.reaction {
             Reaction::Fractions(f) => check_fractions(&PerLevel(*f))?,
             Reaction::Equalise(q) => {
-                let finite_positive = |name: &str, v: f64| {
-                    if v.is_finite() && v > 0.0 {
-                        Ok(())
-                    } else {
-                        Err(input(
-                            Input::Reaction,
-                            format!("equalise.{name} is {v}; it must be a number > 0"),
-                        ))
-                    }
-                };
-                finite_positive("tolerance", q.tolerance)?;
-                finite_positive("bracket", q.bracket)?;
-                finite_positive("thesis_range", q.thesis_range)?;
-                if !q.spread.is_finite() {
-                    return Err(input(
-                        Input::Reaction,
-                        format!("equalise.spread is {}; it must be finite", q.spread),
-                    ));
-                }
-                if q.scan_points < 2 {
-                    return Err(input(
-                        Input::Reaction,
-                        format!(
-                            "equalise.scan_points is {}; the scan needs 2 points at least",
-                            q.scan_points
-                        ),
-                    ));
+                if let Some(problem) = q.problem() {
+                    return Err(input(Input::Reaction, problem));
                 }
                 check_fractions(&fractions(0.0, q.l5_fraction))?;
             }

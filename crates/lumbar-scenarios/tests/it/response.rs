@@ -87,3 +87,44 @@ fn warm_starts_give_the_same_answer_as_cold_starts() {
     assert!(warm.solves() == 15);
     let _ = PerGroup([0.0; 7]);
 }
+
+/// Found by the `scenario_toml` fuzz target (docs/reliability.md): an equalisation protocol
+/// asking for 2^64 - 1 scan points made `equalise` allocate its scan and panic (`capacity
+/// overflow`). The protocol's numbers are now checked first: a typed error naming the field
+/// and the value, here and when a scenario file is read.
+#[test]
+fn a_scan_of_2_to_the_64_points_is_an_error_not_a_capacity_overflow() {
+    use lumbar_scenarios::ScenarioError;
+    use lumbar_scenarios::equalise::{Equalisation, equalise};
+    let s = subject();
+    let prepared =
+        PreparedPosture::new(&s, Angle::from_degrees(29.0), Angle::from_degrees(30.0)).unwrap();
+    let w = Weights::new([0.0555, 0.0555, 0.0625, 1.0, 1.0]).unwrap();
+    let protocol = Equalisation {
+        scan_points: usize::MAX,
+        ..Equalisation::default()
+    };
+    let e = equalise(
+        &mut Responder::new(),
+        &prepared,
+        Pounds(100.0),
+        &w,
+        None,
+        &protocol,
+    )
+    .unwrap_err();
+    assert!(matches!(e, ScenarioError::Scenario(_)), "{e:?}");
+    let text = e.to_string();
+    assert!(
+        text.contains("equalise.scan_points") && text.contains(&usize::MAX.to_string()),
+        "{text}"
+    );
+    for bad in [0, 1, lumbar_scenarios::equalise::MAX_SCAN_POINTS + 1] {
+        let p = Equalisation {
+            scan_points: bad,
+            ..Equalisation::default()
+        };
+        assert!(p.validate().is_err(), "{bad} scan points accepted");
+    }
+    assert!(Equalisation::default().validate().is_ok());
+}
