@@ -171,7 +171,7 @@ fn unconstrained_x(p: &Problem) -> f64 {
             || p.upper_bounds()[j].is_finite()
     };
     if (0..n).all(|j| !touched(j)) {
-        let gmax = max_abs((0..n).flat_map(|i| (0..n).map(move |j| g[(i, j)])));
+        let gmax = hessian_max(p);
         return max_abs((0..n).map(|i| p.linear()[i])) / (n as f64 * gmax);
     }
     let unstopped = |j: usize| {
@@ -247,19 +247,23 @@ fn pivot_ratio(p: &Problem) -> f64 {
     if dmax > 0.0 { least / dmax } else { 0.0 }
 }
 
-/// The largest magnitude in the problem's data.
-fn data_max(p: &Problem) -> f64 {
+/// The largest coefficient of the rows (equalities and inequalities).
+fn row_max(p: &Problem) -> f64 {
     let n = p.n();
-    let g = p.hessian();
-    let ae = p.equality_matrix();
-    let ai = p.inequality_matrix();
+    let (ae, ai) = (p.equality_matrix(), p.inequality_matrix());
     max_abs(
-        (0..n)
-            .flat_map(|i| (0..n).map(move |j| g[(i, j)]))
-            .chain((0..n).map(|i| p.linear()[i]))
-            .chain((0..ae.nrows()).flat_map(|i| (0..n).map(move |j| ae[(i, j)])))
-            .chain((0..ai.nrows()).flat_map(|i| (0..n).map(move |j| ai[(i, j)])))
-            .chain((0..p.n_equalities()).map(|i| p.equality_rhs()[i]))
+        (0..ae.nrows())
+            .flat_map(|i| (0..n).map(move |j| ae[(i, j)]))
+            .chain((0..ai.nrows()).flat_map(|i| (0..n).map(move |j| ai[(i, j)]))),
+    )
+}
+
+/// The largest right-hand side, finite bounds included (found by this target: variables fixed
+/// at 5.1e25, one ulp off, are a violation of 2.6e10 beside right-hand sides of 0).
+fn rhs_max(p: &Problem) -> f64 {
+    max_abs(
+        (0..p.n_equalities())
+            .map(|i| p.equality_rhs()[i])
             .chain((0..p.n_inequalities()).map(|i| p.inequality_lower()[i]))
             .chain(
                 p.lower_bounds()
@@ -269,6 +273,18 @@ fn data_max(p: &Problem) -> f64 {
                     .filter(|b| b.is_finite()),
             ),
     )
+}
+
+/// The largest entry of G.
+fn hessian_max(p: &Problem) -> f64 {
+    let (n, g) = (p.n(), p.hessian());
+    max_abs((0..n).flat_map(|i| (0..n).map(move |j| g[(i, j)])))
+}
+
+/// The largest magnitude in the problem's data.
+fn data_max(p: &Problem) -> f64 {
+    let cmax = max_abs((0..p.n()).map(|i| p.linear()[i]));
+    hessian_max(p).max(cmax).max(row_max(p)).max(rhs_max(p))
 }
 
 /// `QP_SOLVE_STRICT` is set (to anything but `0` or empty).
@@ -291,29 +307,9 @@ fuzz_target!(|data: &[u8]| {
             let x: Vec<f64> = (0..n).map(|i| solver.x()[i]).collect();
             assert!(x.iter().all(|v| v.is_finite()), "optimal x {x:?}");
             let xmax = max_abs(x.iter().copied());
-            let g = p.hessian();
-            let gmax = max_abs((0..n).flat_map(|i| (0..n).map(move |j| g[(i, j)])));
-            let ae = p.equality_matrix();
-            let ai = p.inequality_matrix();
-            let amax = max_abs(
-                (0..ae.nrows())
-                    .flat_map(|i| (0..n).map(move |j| ae[(i, j)]))
-                    .chain((0..ai.nrows()).flat_map(|i| (0..n).map(move |j| ai[(i, j)]))),
-            );
-            // Finite bounds are right-hand sides too (found by this target: variables fixed
-            // at 5.1e25, one ulp off, are a violation of 2.6e10 beside a bmax of 0).
-            let bmax = max_abs(
-                (0..p.n_equalities())
-                    .map(|i| p.equality_rhs()[i])
-                    .chain((0..p.n_inequalities()).map(|i| p.inequality_lower()[i]))
-                    .chain(
-                        p.lower_bounds()
-                            .iter()
-                            .chain(p.upper_bounds())
-                            .copied()
-                            .filter(|b| b.is_finite()),
-                    ),
-            );
+            let gmax = hessian_max(&p);
+            let amax = row_max(&p);
+            let bmax = rhs_max(&p);
             let cmax = max_abs((0..n).map(|i| p.linear()[i]));
             let m = solver.multipliers();
             let lmax = max_abs(
