@@ -5,31 +5,38 @@ use std::ops::{Index, IndexMut};
 
 use serde::{Deserialize, Serialize};
 
-/// A lumbar intervertebral level (IV joint), named after the joint: `L1` is L1/L2 and `L5` is
-/// L5/S1. The thesis numbers them 1 to 5 from the top (appendix A, B).
+/// A lumbar intervertebral level (IV joint), named after the joint: `L1L2` is the L1/L2 joint
+/// and `L5S1` the lumbosacral joint (the vertebrae are [`Body`]'s `L1` to `L5`). The thesis
+/// numbers the levels 1 to 5 from the top (appendix A, B).
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum Level {
     /// L1/L2, thesis level 1.
     #[serde(rename = "L1/L2")]
-    L1,
+    L1L2,
     /// L2/L3, thesis level 2.
     #[serde(rename = "L2/L3")]
-    L2,
+    L2L3,
     /// L3/L4, thesis level 3.
     #[serde(rename = "L3/L4")]
-    L3,
+    L3L4,
     /// L4/L5, thesis level 4.
     #[serde(rename = "L4/L5")]
-    L4,
+    L4L5,
     /// L5/S1, thesis level 5.
     #[serde(rename = "L5/S1")]
-    L5,
+    L5S1,
 }
 
 impl Level {
     /// The five levels, L1/L2 first (the thesis's order and the order of every per-level array
     /// in lumbar's output).
-    pub const ALL: [Level; 5] = [Level::L1, Level::L2, Level::L3, Level::L4, Level::L5];
+    pub const ALL: [Level; 5] = [
+        Level::L1L2,
+        Level::L2L3,
+        Level::L3L4,
+        Level::L4L5,
+        Level::L5S1,
+    ];
 
     /// The 1-based number used in the thesis's equations (L1/L2 is 1).
     pub fn thesis_number(self) -> u8 {
@@ -362,12 +369,12 @@ mod tests {
 
     #[test]
     fn thesis_numbering_is_one_based_and_top_down() {
-        assert_eq!(Level::L1.thesis_number(), 1);
-        assert_eq!(Level::L5.thesis_number(), 5);
+        assert_eq!(Level::L1L2.thesis_number(), 1);
+        assert_eq!(Level::L5S1.thesis_number(), 5);
         assert_eq!(MuscleGroup::ErectorSpinae.thesis_number(), 1);
         assert_eq!(MuscleGroup::Obliques.thesis_number(), 7);
-        assert_eq!(Level::L5.body_below(), Body::Pelvis);
-        assert_eq!(Level::L1.body_above(), Body::L1);
+        assert_eq!(Level::L5S1.body_below(), Body::Pelvis);
+        assert_eq!(Level::L1L2.body_above(), Body::L1);
     }
 
     #[test]
@@ -377,10 +384,10 @@ mod tests {
             .into_iter()
             .filter(|&l| crosses(Body::L3, Body::Pelvis, l))
             .collect();
-        assert_eq!(levels, vec![Level::L3, Level::L4, Level::L5]);
+        assert_eq!(levels, vec![Level::L3L4, Level::L4L5, Level::L5S1]);
         // Medialis spinalis from the thorax to L4 crosses L1/L2 .. L3/L4 (eq. B.15).
-        assert!(crosses(Body::Thorax, Body::L4, Level::L3));
-        assert!(!crosses(Body::Thorax, Body::L4, Level::L4));
+        assert!(crosses(Body::Thorax, Body::L4, Level::L3L4));
+        assert!(!crosses(Body::Thorax, Body::L4, Level::L4L5));
         // Thorax to L1 crosses no modelled joint.
         assert!(
             Level::ALL

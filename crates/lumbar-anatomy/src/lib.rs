@@ -16,7 +16,7 @@
 //! let subject = Subject::from_toml_str(text)?;
 //! // Appendix B counts six multifidus strands at L1/L2 (Table B.1).
 //! let multifidus_at_l1 = subject
-//!     .strands_at(Level::L1)
+//!     .strands_at(Level::L1L2)
 //!     .filter(|(id, _)| subject.strand_group(*id) == MuscleGroup::Multifidus)
 //!     .count();
 //! assert_eq!(multifidus_at_l1, 6);

@@ -302,7 +302,9 @@ impl Subject {
             strands_per_level,
             ligament_strands_per_level,
             n_strands: self.strands.len(),
-            body_weight_above_l5s1: Pounds(self.masses_above(Level::L5).map(|m| m.weight.0).sum()),
+            body_weight_above_l5s1: Pounds(
+                self.masses_above(Level::L5S1).map(|m| m.weight.0).sum(),
+            ),
         }
     }
 }

@@ -66,7 +66,7 @@ fn main() {
     }
     // The root rule against the 10-degree march: the smallest ratio of the previous image's
     // distance to the other root to its distance to the root taken (> 1: the march agrees).
-    let mut worst = (f64::INFINITY, 0.0, 0.0, Level::L1);
+    let mut worst = (f64::INFINITY, 0.0, 0.0, Level::L1L2);
     for a0 in [8.0, 12.0, 15.5, 29.0, 38.5, 46.25, 48.0] {
         let mut previous = flex(&s, Angle::from_degrees(a0), Angle::ZERO).unwrap();
         for k in 1..=7 {
@@ -75,8 +75,8 @@ fn main() {
                 break;
             }
             let p = flex(&s, Angle::from_degrees(a0), Angle::from_degrees(a)).unwrap();
-            let c5 = p.center_of_rotation(Level::L5);
-            for l in [Level::L4, Level::L3, Level::L2, Level::L1] {
+            let c5 = p.center_of_rotation(Level::L5S1);
+            for l in [Level::L4L5, Level::L3L4, Level::L2L3, Level::L1L2] {
                 let u = p.center_of_rotation(l);
                 let d = (u - c5) * (1.0 / (u - c5).norm());
                 let below = p.center_of_rotation(l.below().unwrap());

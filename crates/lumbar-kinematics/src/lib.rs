@@ -57,8 +57,8 @@
 //!
 //! // Upright, the posture is the subject's erect stance.
 //! let upright = flex(&subject, alpha0, Angle::ZERO)?;
-//! let c5 = subject.levels()[Level::L5].center_of_rotation;
-//! assert!(upright.center_of_rotation(Level::L5).distance(c5) < 1e-12);
+//! let c5 = subject.levels()[Level::L5S1].center_of_rotation;
+//! assert!(upright.center_of_rotation(Level::L5S1).distance(c5) < 1e-12);
 //!
 //! // At ALPHA_0 every disc is perpendicular to the hip-shoulder line.
 //! let flexed = flex(&subject, alpha0, alpha0)?;

@@ -128,13 +128,13 @@ pub fn flex(subject: &Subject, alpha0: Angle, flexion: Angle) -> Result<Posture,
     let motions = Body::ALL.map(|body| match body {
         Body::Thorax => RigidMotion::new(
             flexion,
-            upright[Level::L1],
-            levels[Level::L1].center_of_rotation,
+            upright[Level::L1L2],
+            levels[Level::L1L2].center_of_rotation,
         ),
         Body::Pelvis => RigidMotion::rotation_about(Point2::ORIGIN, hip_rotation),
         vertebra => {
             // L_k sits directly above joint k, whose upper endplate is its inferior endplate.
-            let l = vertebra.vertebra_level().unwrap_or(Level::L5);
+            let l = vertebra.vertebra_level().unwrap_or(Level::L5S1);
             let g = &geometry[l];
             let now = levels[l].disc_inclination - levels[l].disc_wedge;
             let then = g.disc_inclination - g.wedge_initial;

@@ -9,11 +9,11 @@ use lumbar_geom::{Angle, COINCIDENT_IN, Circle, Line, LineCircle, Point2, Vec2};
 use crate::error::KinematicsError;
 
 /// The levels placed by spine flexion, in the order appendix A places them (i = 4 to 1).
-pub(crate) const PLACED: [Level; 4] = [Level::L4, Level::L3, Level::L2, Level::L1];
+pub(crate) const PLACED: [Level; 4] = [Level::L4L5, Level::L3L4, Level::L2L3, Level::L1L2];
 
 /// The level directly below a placed level (L1..L4 each have one).
 fn below(level: Level) -> Level {
-    level.below().unwrap_or(Level::L5)
+    level.below().unwrap_or(Level::L5S1)
 }
 
 /// `D_i` (eq. A.1): the distance from level i's upright centre to that of the level below, in
@@ -39,8 +39,8 @@ pub(crate) fn flexed_direction(alpha0: Angle) -> Vec2 {
 pub(crate) fn betas(c: &PerLevel<Point2>, alpha0: Angle) -> PerLevel<Angle> {
     let v_hat = flexed_direction(alpha0);
     PerLevel::from_fn(|l| match l {
-        Level::L5 => Angle::ZERO,
-        _ => (c[l] - c[Level::L5]).angle_to(v_hat),
+        Level::L5S1 => Angle::ZERO,
+        _ => (c[l] - c[Level::L5S1]).angle_to(v_hat),
     })
 }
 
@@ -49,7 +49,7 @@ pub(crate) fn betas(c: &PerLevel<Point2>, alpha0: Angle) -> PerLevel<Angle> {
 /// direction from L5/S1 to it, `(c_i - c_{i+1}) . V_i / |V_i| > COINCIDENT_IN`.
 pub(crate) fn check_stacked(c: &PerLevel<Point2>) -> Result<(), KinematicsError> {
     for level in PLACED {
-        let v = c[level] - c[Level::L5];
+        let v = c[level] - c[Level::L5S1];
         let along_in = match v.normalized() {
             Some(u) if v.norm() >= COINCIDENT_IN => (c[level] - c[below(level)]).dot(u),
             _ => 0.0,
@@ -71,7 +71,7 @@ pub(crate) fn check_stacked(c: &PerLevel<Point2>) -> Result<(), KinematicsError>
 pub(crate) fn alpha0_image(c: &PerLevel<Point2>, alpha0: Angle) -> PerLevel<Point2> {
     let d = center_distances(c);
     let v_hat = flexed_direction(alpha0);
-    let mut lt = PerLevel([c[Level::L5]; 5]);
+    let mut lt = PerLevel([c[Level::L5S1]; 5]);
     for level in PLACED {
         lt[level] = lt[below(level)] + v_hat * d[level];
     }
@@ -104,7 +104,7 @@ pub(crate) fn spine_flexion(
     let d = center_distances(c);
     let beta = betas(c, alpha0);
     let frac = alpha.radians() / alpha0.radians(); // eq. A.13
-    let c5 = c[Level::L5];
+    let c5 = c[Level::L5S1];
     let mut uf = PerLevel([c5; 5]); // eqs. A.8-A.9 for L5/S1
     for level in PLACED {
         let b = below(level);
@@ -199,11 +199,11 @@ mod tests {
     fn a1_distances_by_hand() {
         let (c, _) = three_four_five();
         let d = center_distances(&c);
-        assert_eq!(d[Level::L4], 4.0);
-        assert_eq!(d[Level::L3], 3.0);
-        assert_eq!(d[Level::L2], 1.0);
-        assert_eq!(d[Level::L1], 1.0);
-        assert_eq!(d[Level::L5], 0.0);
+        assert_eq!(d[Level::L4L5], 4.0);
+        assert_eq!(d[Level::L3L4], 3.0);
+        assert_eq!(d[Level::L2L3], 1.0);
+        assert_eq!(d[Level::L1L2], 1.0);
+        assert_eq!(d[Level::L5S1], 0.0);
     }
 
     #[test]
@@ -218,20 +218,20 @@ mod tests {
         );
         let lt = alpha0_image(&c, deg(30.0));
         let h = 3f64.sqrt() / 2.0;
-        assert_eq!(lt[Level::L5], Point2::new(1.0, 4.0)); // A.2-A.3
-        assert_near(lt[Level::L4], 1.0 - 4.0 * 0.5, 4.0 + 4.0 * h, 1e-14); // A.4-A.5
-        assert_near(lt[Level::L3], 1.0 - 7.0 * 0.5, 4.0 + 7.0 * h, 1e-14); // A.6-A.7
-        assert_near(lt[Level::L2], 1.0 - 9.0 * 0.5, 4.0 + 9.0 * h, 1e-14);
-        assert_near(lt[Level::L1], 1.0 - 10.0 * 0.5, 4.0 + 10.0 * h, 1e-14);
+        assert_eq!(lt[Level::L5S1], Point2::new(1.0, 4.0)); // A.2-A.3
+        assert_near(lt[Level::L4L5], 1.0 - 4.0 * 0.5, 4.0 + 4.0 * h, 1e-14); // A.4-A.5
+        assert_near(lt[Level::L3L4], 1.0 - 7.0 * 0.5, 4.0 + 7.0 * h, 1e-14); // A.6-A.7
+        assert_near(lt[Level::L2L3], 1.0 - 9.0 * 0.5, 4.0 + 9.0 * h, 1e-14);
+        assert_near(lt[Level::L1L2], 1.0 - 10.0 * 0.5, 4.0 + 10.0 * h, 1e-14);
     }
 
     #[test]
     fn betas_of_the_three_four_five_spine() {
         let (c, alpha0) = three_four_five();
         let b = betas(&c, alpha0);
-        assert!((b[Level::L4].radians() - alpha0.radians()).abs() < 1e-15);
-        assert!(b[Level::L3].radians().abs() < 1e-15);
-        assert_eq!(b[Level::L5], Angle::ZERO);
+        assert!((b[Level::L4L5].radians() - alpha0.radians()).abs() < 1e-15);
+        assert!(b[Level::L3L4].radians().abs() < 1e-15);
+        assert_eq!(b[Level::L5S1], Angle::ZERO);
     }
 
     #[test]
@@ -244,16 +244,16 @@ mod tests {
         let (c, alpha0) = three_four_five();
         let uf = spine_flexion(&c, alpha0, alpha0 * 0.5).unwrap();
         let s10 = 10f64.sqrt();
-        assert_near(uf[Level::L5], 0.0, 0.0, 0.0);
-        assert_near(uf[Level::L4], -4.0 / s10, 12.0 / s10, 1e-14);
+        assert_near(uf[Level::L5S1], 0.0, 0.0, 0.0);
+        assert_near(uf[Level::L4L5], -4.0 / s10, 12.0 / s10, 1e-14);
         let t = 12.0 / s10 + 7.4f64.sqrt();
-        assert_near(uf[Level::L3], -0.6 * t, 0.8 * t, 1e-14);
+        assert_near(uf[Level::L3L4], -0.6 * t, 0.8 * t, 1e-14);
         // The other root, t = 12/sqrt(10) - sqrt(7.4) = 1.0744 in, is 3.9 in from the upright
         // L3/L4 centre (-3, 4); this one is 1.5 in from it: the thesis's closest-to-previous
         // choice (A.27-A.32) with the upright image as the previous one agrees.
         let other = Point2::new(-0.6, 0.8).to_vec() * (12.0 / s10 - 7.4f64.sqrt());
-        let upright = c[Level::L3];
-        assert!(uf[Level::L3].distance(upright) < (Point2::ORIGIN + other).distance(upright));
+        let upright = c[Level::L3L4];
+        assert!(uf[Level::L3L4].distance(upright) < (Point2::ORIGIN + other).distance(upright));
     }
 
     #[test]
@@ -302,7 +302,7 @@ mod tests {
             (-1.0, 4.0),
         );
         let b = betas(&c, deg(8.0));
-        assert!((b[Level::L4].degrees() - (-37.0)).abs() < 1e-12);
+        assert!((b[Level::L4L5].degrees() - (-37.0)).abs() < 1e-12);
         let uf = spine_flexion(&c, deg(8.0), Angle::ZERO).unwrap();
         for l in Level::ALL {
             assert!(uf[l].distance(c[l]) < 1e-14, "{l}");
@@ -319,7 +319,7 @@ mod tests {
             assert_near(xr[l], -lt[l].y, lt[l].x, 1e-14);
         }
         // L3's image at ALPHA_0: 7 in along (-0.6, 0.8) from the origin.
-        assert_near(lt[Level::L3], -4.2, 5.6, 1e-14);
+        assert_near(lt[Level::L3L4], -4.2, 5.6, 1e-14);
     }
 
     #[test]
@@ -339,7 +339,7 @@ mod tests {
         let c2 = Point2::ORIGIN + dir(140.0) * t2;
         let c1 = c2 + dir(140.0);
         let c = PerLevel([c1, c2, c3, Point2::new(0.0, 4.0), Point2::ORIGIN]);
-        assert!((c[Level::L3].distance(c[Level::L4]) - 2.05).abs() < 1e-12);
+        assert!((c[Level::L3L4].distance(c[Level::L4L5]) - 2.05).abs() < 1e-12);
         assert!(check_stacked(&c).is_ok());
         assert!(spine_flexion(&c, deg(50.0), Angle::ZERO).is_ok());
         // frac = 0.1: L3/L4 is t_3(27 deg) = 4.515 in out and L2/L3's line has closed to 18
@@ -354,7 +354,7 @@ mod tests {
                 radius_in,
                 ..
             }) => {
-                assert_eq!((level, below), (Level::L2, Level::L3));
+                assert_eq!((level, below), (Level::L2L3, Level::L3L4));
                 assert!(
                     (gap_in - gap_expected).abs() < 1e-12,
                     "{gap_in} vs {gap_expected}"
@@ -373,7 +373,7 @@ mod tests {
             Err(KinematicsError::UprightNotStacked {
                 level, along_in, ..
             }) => {
-                assert_eq!(level, Level::L3);
+                assert_eq!(level, Level::L3L4);
                 assert_eq!(along_in, -1.0);
             }
             other => panic!("expected UprightNotStacked, got {other:?}"),

@@ -163,7 +163,7 @@ fn main() {
                     continue;
                 };
                 let c = resp.evaluation.compression_lb;
-                let g = c[Level::L5] / c[Level::L1] - 1.2;
+                let g = c[Level::L5S1] / c[Level::L1L2] - 1.2;
                 if let Some(pg) = prev
                     && (pg > 0.0) != (g > 0.0)
                 {

@@ -317,10 +317,10 @@ pub fn apply_set(
             .map(|(_, &v)| v)
     };
     // The L5/S1 joint centre in the base's frame (origin at the base's hip).
-    let l5s1 = base.centers_of_rotation()[Level::L5];
+    let l5s1 = base.centers_of_rotation()[Level::L5S1];
     // Masses above L5/S1: all the reference subject's masses (thorax and L1-L5 slices).
     let masses: Vec<(String, f64, Point2)> = base
-        .masses_above(Level::L5)
+        .masses_above(Level::L5S1)
         .map(|m| {
             (
                 m.name.clone(),

@@ -139,9 +139,9 @@ pub struct EqualisedPoint {
 
 fn spread_of(r: &Response) -> f64 {
     let c = &r.evaluation.compression_lb;
-    let c1 = c[Level::L1];
+    let c1 = c[Level::L1L2];
     if c1 > 0.0 {
-        c[Level::L5] / c1 - 1.0
+        c[Level::L5S1] / c1 - 1.0
     } else {
         f64::NAN
     }

@@ -655,8 +655,8 @@ impl SweepRun {
 
 fn spread_of(r: &Response) -> Option<f64> {
     let c = &r.evaluation.compression_lb;
-    let s = c[Level::L5] / c[Level::L1] - 1.0;
-    (c[Level::L1] > 0.0 && s.is_finite()).then_some(s)
+    let s = c[Level::L5S1] / c[Level::L1L2] - 1.0;
+    (c[Level::L1L2] > 0.0 && s.is_finite()).then_some(s)
 }
 
 fn values(r: &Response, within_thesis_range: bool) -> PointValues {
@@ -898,7 +898,7 @@ fn run_row_with(
                         Ok((p, slope)) => {
                             let v = values(&p.response, p.within_thesis_range);
                             if p.equalised {
-                                let x = p.response.reaction_fraction[Level::L1];
+                                let x = p.response.reaction_fraction[Level::L1L2];
                                 // Keep the slope across a fallback if it is all we know.
                                 let slope = slope.or(guess.and_then(|g| g.slope));
                                 guess = Some(Guess { x, slope });

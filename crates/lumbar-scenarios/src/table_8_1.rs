@@ -154,7 +154,7 @@ pub struct Table {
 pub fn row_results(points: &[TablePoint]) -> RowResults {
     let max =
         |f: &dyn Fn(&TablePoint) -> f64| points.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
-    let l5 = Level::L5.index();
+    let l5 = Level::L5S1.index();
     RowResults {
         c5_lb: max(&|p| p.fields.compression_lb[l5]),
         l5_inlb: max(&|p| -p.fields.ligament_moment_inlb[l5]),

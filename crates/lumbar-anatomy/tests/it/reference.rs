@@ -96,7 +96,7 @@ fn per_level_areas_of_multifidus_and_fascia() {
             .fold((0, 0.0), |(n, a), (_, st)| (n + 1, a + st.area.0));
         assert_eq!(
             n,
-            if level == Level::L5 { 5 } else { 6 },
+            if level == Level::L5S1 { 5 } else { 6 },
             "multifidus strands at {level}"
         );
         assert!(
@@ -150,7 +150,7 @@ fn multifidus_follows_table_b1() {
     let s = reference();
     let table: [(Level, Vec<(Body, Body)>); 5] = [
         (
-            Level::L1,
+            Level::L1L2,
             vec![
                 (Thorax, L2),
                 (Thorax, L2),
@@ -161,7 +161,7 @@ fn multifidus_follows_table_b1() {
             ],
         ),
         (
-            Level::L2,
+            Level::L2L3,
             vec![
                 (Thorax, L3),
                 (L1, L3),
@@ -172,7 +172,7 @@ fn multifidus_follows_table_b1() {
             ],
         ),
         (
-            Level::L3,
+            Level::L3L4,
             vec![
                 (L1, L4),
                 (L2, L4),
@@ -183,7 +183,7 @@ fn multifidus_follows_table_b1() {
             ],
         ),
         (
-            Level::L4,
+            Level::L4L5,
             vec![
                 (L2, L5),
                 (L3, L5),
@@ -193,7 +193,7 @@ fn multifidus_follows_table_b1() {
                 (L4, Pelvis),
             ],
         ),
-        (Level::L5, vec![(L5, Pelvis); 5]),
+        (Level::L5S1, vec![(L5, Pelvis); 5]),
     ];
     for (level, expected) in table {
         let mut found: Vec<(Body, Body)> = s
@@ -221,7 +221,13 @@ fn midline_ligament_pattern() {
     use Level::*;
     assert_eq!(
         pattern,
-        vec![vec![L1], vec![L2], vec![L3, L4, L5], vec![L4, L5], vec![L5]]
+        vec![
+            vec![L1L2],
+            vec![L2L3],
+            vec![L3L4, L4L5, L5S1],
+            vec![L4L5, L5S1],
+            vec![L5S1]
+        ]
     );
 }
 
@@ -234,7 +240,7 @@ fn fascia_epsilon_at_levels_3_and_4_only() {
         let level = st.levels.iter().next().unwrap();
         let muscle = &s.muscle(st.muscle).name;
         if muscle == "internal_obliques" || muscle == "transversus_abdominis" {
-            if matches!(level, Level::L3 | Level::L4) {
+            if matches!(level, Level::L3L4 | Level::L4L5) {
                 assert!((10.0..=20.0).contains(&rot), "epsilon {rot} at {level}");
             } else {
                 assert_eq!(rot, 0.0);
@@ -266,7 +272,7 @@ fn gross_anatomy_is_in_the_right_place() {
             .collect();
         xs.iter().sum::<f64>() / xs.len() as f64
     };
-    let spine_x = cor[Level::L3].x;
+    let spine_x = cor[Level::L3L4].x;
     assert!(
         mean_x("psoas") < spine_x + 1.0,
         "psoas near or in front of the spine (anterior is -x)"

@@ -163,7 +163,7 @@ fn the_march_is_a_real_oracle() {
     );
     let other_branch = march_from(c, start, 46.25, 30.0, 10.0, EXACT_VERTICAL_DX);
     let posture = flex(&s, deg(46.25), deg(30.0)).unwrap();
-    let ours = posture.center_of_rotation(Level::L3);
+    let ours = posture.center_of_rotation(Level::L3L4);
     assert_close(
         ours,
         thesis_march(c, 46.25, 30.0, 10.0)[2],
@@ -210,15 +210,15 @@ fn a40_to_a45_on_the_reference_numbers_by_hand() {
     // DAr = 27.8 * 3/4 = 20.85 (A.40); DA = 30.85 (A.42); DW = 7 - 11.72/4 = 4.07 (A.44).
     let s = reference();
     let p = flex(&s, deg(40.0), deg(10.0)).unwrap();
-    assert!((p.disc_inclination(Level::L5).degrees() - 30.85).abs() < 1e-12);
-    assert!((p.disc_wedge(Level::L5).degrees() - 4.07).abs() < 1e-12);
+    assert!((p.disc_inclination(Level::L5S1).degrees() - 30.85).abs() < 1e-12);
+    assert!((p.disc_wedge(Level::L5S1).degrees() - 4.07).abs() < 1e-12);
     // L1/L2: GAMMA = -23.6, DWI = 2.5, DWT = 0.98: DA = -17.7 + 10 = -7.7; DW = 2.12.
-    assert!((p.disc_inclination(Level::L1).degrees() - (-7.7)).abs() < 1e-12);
-    assert!((p.disc_wedge(Level::L1).degrees() - 2.12).abs() < 1e-12);
+    assert!((p.disc_inclination(Level::L1L2).degrees() - (-7.7)).abs() < 1e-12);
+    assert!((p.disc_wedge(Level::L1L2).degrees() - 2.12).abs() < 1e-12);
     // Beyond ALPHA_0: DA = ALPHA (A.41, A.43), DW = DWT (A.45).
     let q = flex(&s, deg(40.0), deg(55.0)).unwrap();
-    assert!((q.disc_inclination(Level::L3).degrees() - 55.0).abs() < 1e-12);
-    assert!((q.disc_wedge(Level::L3).degrees() - (-0.92)).abs() < 1e-12);
+    assert!((q.disc_inclination(Level::L3L4).degrees() - 55.0).abs() < 1e-12);
+    assert!((q.disc_wedge(Level::L3L4).degrees() - (-0.92)).abs() < 1e-12);
 }
 
 #[test]
@@ -227,15 +227,15 @@ fn shear_and_compression_signs_at_the_erect_l5s1() {
     // is anterior (-x) and inferior (-y); compression points down and a little posterior.
     let s = reference();
     let p = flex(&s, deg(46.25), deg(0.0)).unwrap();
-    let sh = p.shear_unit(Level::L5);
-    let co = p.compression_unit(Level::L5);
+    let sh = p.shear_unit(Level::L5S1);
+    let co = p.compression_unit(Level::L5S1);
     let (sg, cg) = 27.8f64.to_radians().sin_cos();
     assert!((sh.x + cg).abs() < 1e-15 && (sh.y + sg).abs() < 1e-15);
     assert!(sh.x < 0.0 && sh.y < 0.0);
     assert!((co.x - sg).abs() < 1e-15 && (co.y + cg).abs() < 1e-15);
     assert!(co.y < 0.0 && co.x > 0.0);
     // L1/L2, GAMMA = -23.6: the anterior end points up.
-    assert!(p.shear_unit(Level::L1).y > 0.0 && p.shear_unit(Level::L1).x < 0.0);
+    assert!(p.shear_unit(Level::L1L2).y > 0.0 && p.shear_unit(Level::L1L2).x < 0.0);
 }
 
 #[test]
@@ -245,7 +245,7 @@ fn a6_a7_on_the_reference_subject() {
     let c = upright_centres(&s);
     let p = flex(&s, deg(30.0), deg(30.0)).unwrap();
     let mut expected = c[4];
-    assert_eq!(p.center_of_rotation(Level::L5), c[4]);
+    assert_eq!(p.center_of_rotation(Level::L5S1), c[4]);
     for i in (0..4).rev() {
         let d = c[i].distance(c[i + 1]);
         expected = Point2::new(expected.x - d * 0.5, expected.y + d * 3f64.sqrt() / 2.0);
@@ -262,7 +262,7 @@ fn a6_a7_on_the_reference_subject() {
 /// circle about the level below: the mirror image of the placed centre through the foot of
 /// the perpendicular from the circle's centre.
 fn other_root(p: &lumbar_kinematics::Posture, l: Level) -> Point2 {
-    let c5 = p.center_of_rotation(Level::L5);
+    let c5 = p.center_of_rotation(Level::L5S1);
     let u = p.center_of_rotation(l);
     let centre = p.center_of_rotation(l.below().unwrap());
     let d = (u - c5) * (1.0 / (u - c5).norm());
@@ -285,7 +285,7 @@ fn each_ten_degree_image_is_nearer_the_upper_root() {
                 break; // hip flexion: no roots to choose
             }
             let p = flex(&s, deg(a0), deg(a)).unwrap();
-            for l in [Level::L4, Level::L3, Level::L2, Level::L1] {
+            for l in [Level::L4L5, Level::L3L4, Level::L2L3, Level::L1L2] {
                 let u = p.center_of_rotation(l);
                 let other = other_root(&p, l);
                 let below = p.center_of_rotation(l.below().unwrap());
@@ -309,8 +309,8 @@ fn small_alpha0_needs_the_signed_beta() {
     // BETA is negative; with A.12's unsigned arccos the erect stance would not come back.
     let s = reference();
     let p = flex(&s, deg(8.0), deg(0.0)).unwrap();
-    assert!(p.beta(Level::L4).degrees() < -7.0 && p.beta(Level::L3).degrees() < 0.0);
-    assert!(p.beta(Level::L1).degrees() > 0.0);
+    assert!(p.beta(Level::L4L5).degrees() < -7.0 && p.beta(Level::L3L4).degrees() < 0.0);
+    assert!(p.beta(Level::L1L2).degrees() > 0.0);
     for k in 1..900 {
         let a0 = 0.1 * f64::from(k);
         let p = flex(&s, deg(a0), deg(0.0)).unwrap();

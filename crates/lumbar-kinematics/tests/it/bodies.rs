@@ -72,7 +72,7 @@ fn the_rules_differ_when_the_vertebral_wedge_changes() {
     // frac * 1 deg by ALPHA_0: the inferior rule turns L3 1 deg less by ALPHA_0, the superior
     // rule turns L4 1 deg more. L2 and L5 do not see L3/L4's wedge.
     let mut levels = reference_levels();
-    levels[Level::L3.index()].dwt_deg += 1.0;
+    levels[Level::L3L4.index()].dwt_deg += 1.0;
     let s = subject_with_levels(&levels);
     let a0 = 40.0;
     for a in [0.0, 10.0, 20.0, 30.0, 40.0, 60.0] {
@@ -131,7 +131,7 @@ fn each_vertebra_follows_its_inferior_endplate() {
 #[test]
 fn the_thorax_follows_the_hip_shoulder_line_carried_by_l1() {
     let s = reference();
-    let c1 = s.levels()[Level::L1].center_of_rotation;
+    let c1 = s.levels()[Level::L1L2].center_of_rotation;
     for a0 in TABLE_8_1_ALPHA0_DEG {
         for a in alphas() {
             let p = flex(&s, deg(a0), deg(a)).unwrap();
@@ -161,8 +161,13 @@ fn the_pelvis_turns_about_the_hip_only_beyond_alpha0() {
             assert!((m.rotation().degrees() - (a - a0).max(0.0)).abs() < 1e-12);
             assert_eq!(m.apply(Point2::ORIGIN), Point2::ORIGIN);
             // L5's rotation centre moves with the pelvis: L5/S1 is on both bodies.
-            let c5 = s.levels()[Level::L5].center_of_rotation;
-            assert_close(m.apply(c5), p.center_of_rotation(Level::L5), 1e-12, "L5/S1");
+            let c5 = s.levels()[Level::L5S1].center_of_rotation;
+            assert_close(
+                m.apply(c5),
+                p.center_of_rotation(Level::L5S1),
+                1e-12,
+                "L5/S1",
+            );
         }
     }
 }

@@ -66,18 +66,18 @@ fn fractions_beyond_the_subject_limit_are_rejected() {
         f64::INFINITY,
         f64::NEG_INFINITY,
     ] {
-        match p.center_of_reaction(Level::L3, bad) {
+        match p.center_of_reaction(Level::L3L4, bad) {
             Err(KinematicsError::FractionOutOfRange {
                 level, limit: l, ..
             }) => {
-                assert_eq!(level, Level::L3);
+                assert_eq!(level, Level::L3L4);
                 assert_eq!(l, limit);
             }
             other => panic!("fraction {bad}: expected FractionOutOfRange, got {other:?}"),
         }
     }
     for ok in [limit, -limit, 0.0, 0.4] {
-        assert!(p.center_of_reaction(Level::L3, ok).unwrap().is_finite());
+        assert!(p.center_of_reaction(Level::L3L4, ok).unwrap().is_finite());
     }
 }
 
@@ -130,7 +130,7 @@ fn a_line_that_misses_its_circle_is_an_error() {
     match flex(&s, deg(50.0), deg(5.0)) {
         Err(
             e @ KinematicsError::LineMissesCircle {
-                level: Level::L2, ..
+                level: Level::L2L3, ..
             },
         ) => {
             let msg = e.to_string();
@@ -161,7 +161,7 @@ fn centres_that_do_not_stack_are_an_error() {
             along_in,
             ..
         }) => {
-            assert_eq!((level, below), (Level::L2, Level::L3));
+            assert_eq!((level, below), (Level::L2L3, Level::L3L4));
             assert!((along_in - (-1.0)).abs() < 1e-12);
         }
         other => panic!("expected UprightNotStacked, got {other:?}"),

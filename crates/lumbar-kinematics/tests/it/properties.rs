@@ -56,7 +56,7 @@ proptest! {
         let (sa, ca) = a0.to_radians().sin_cos();
         let v_hat = Vec2::new(-sa, ca);
         let mut lt = c[4];
-        prop_assert_eq!(p.center_of_rotation(Level::L5), c[4]);
+        prop_assert_eq!(p.center_of_rotation(Level::L5S1), c[4]);
         for i in (0..4).rev() {
             let d = c[i].distance(c[i + 1]);
             lt = Point2::new(lt.x - d * sa, lt.y + d * ca); // A.6-A.7
@@ -109,7 +109,7 @@ proptest! {
                 prop_assert_eq!(*q, a.upright, "{}", &a.name);
             }
         }
-        prop_assert_eq!(p.center_of_rotation(Level::L5), s.levels()[Level::L5].center_of_rotation);
+        prop_assert_eq!(p.center_of_rotation(Level::L5S1), s.levels()[Level::L5S1].center_of_rotation);
     }
 
     #[test]

@@ -112,6 +112,6 @@ fn text_table_names_every_level_and_point() {
         assert!(text.contains(&a.name));
     }
     assert_eq!(text.lines().count(), 2 + 5 + 1 + s.points().len());
-    let c = p.center_of_rotation(Level::L5);
+    let c = p.center_of_rotation(Level::L5S1);
     assert!(text.contains(&format!("{:.4}", c.x)), "rounded to 4 places");
 }

@@ -24,13 +24,13 @@ fn a_center_of_reaction_on_the_ligament_line_is_an_error() {
     let mut reactions = p.reactions(&s);
     // Put L2/L3's center of reaction on strand ML2's line (its two ends' midpoint).
     let ml2 = &s.ligament().strands[1];
-    reactions[Level::L2] = p.points[ml2.from.index()].lerp(p.points[ml2.to.index()], 0.5);
+    reactions[Level::L2L3] = p.points[ml2.from.index()].lerp(p.points[ml2.to.index()], 0.5);
     let err = terms.system(&reactions, Pounds(0.0)).unwrap_err();
     assert!(
         matches!(
             err,
             StaticsError::LigamentLeverArm {
-                level: Level::L2,
+                level: Level::L2L3,
                 ..
             }
         ),
@@ -71,7 +71,7 @@ fn non_finite_inputs_are_errors() {
         Err(StaticsError::NegativeLoad { .. })
     ));
     let bad = PerLevel::from_fn(|l| {
-        if l == Level::L3 {
+        if l == Level::L3L4 {
             Point2::new(f64::INFINITY, 0.0)
         } else {
             r[l]

@@ -162,11 +162,11 @@ fn erect_no_muscles_compression_is_weight_plus_ligament_pull() {
     }
     // Compression (0, -1) direction: weight + load + vertical part of the ligament pulls.
     let lig_vertical: f64 = (0..5)
-        .filter(|&j| subject.ligament().strands[j].levels.contains(Level::L5))
+        .filter(|&j| subject.ligament().strands[j].levels.contains(Level::L5S1))
         .map(|j| {
             let st = &subject.ligament().strands[j];
             let (a, b) = (points[st.from.index()], points[st.to.index()]);
-            let (up, low) = if subject.point(st.from).body.is_above(Level::L5) {
+            let (up, low) = if subject.point(st.from).body.is_above(Level::L5S1) {
                 (a, b)
             } else {
                 (b, a)
@@ -175,7 +175,7 @@ fn erect_no_muscles_compression_is_weight_plus_ligament_pull() {
         })
         .sum();
     close(
-        e.compression_lb[Level::L5],
+        e.compression_lb[Level::L5S1],
         weight + 50.0 + lig_vertical,
         weight,
         1e-12,
