@@ -5,6 +5,7 @@ mod atomic;
 mod check;
 mod determinism;
 mod draw;
+mod golden_docs;
 mod invalid;
 mod model;
 mod sweep;

@@ -4,6 +4,7 @@
 
 mod continuity;
 mod figures;
+mod golden;
 mod invalid;
 mod response;
 mod table_8_1;
