@@ -6,34 +6,15 @@
 //! thesis-gaps.txt`), with the entries within 10% held there by a test; this file checks the
 //! protocol and the calibration.
 
-use std::sync::OnceLock;
-
-use lumbar_anatomy::Subject;
-use lumbar_scenarios::REFERENCE_SUBJECT;
 use lumbar_scenarios::calibrate::{
     CALIBRATED_VALUES, CALIBRATION_WEIGHTS_LB, CalibrationOptions, PARAMETERS, apply, calibrate,
     is_calibration_row,
 };
 use lumbar_scenarios::equalise::Equalisation;
-use lumbar_scenarios::table_8_1::{Table, run, thesis_rows};
+use lumbar_scenarios::table_8_1::thesis_rows;
 
-fn subject() -> &'static Subject {
-    static S: OnceLock<Subject> = OnceLock::new();
-    S.get_or_init(|| Subject::from_toml_str(REFERENCE_SUBJECT).unwrap())
-}
-
-/// The table on the calibrated reference subject under the calibration's protocol (the L1/L2
-/// center of reaction searched within the disc), computed once for the whole file.
-fn table() -> &'static Table {
-    static T: OnceLock<Table> = OnceLock::new();
-    T.get_or_init(|| run(subject(), &Equalisation::within_disc()).unwrap())
-}
-
-/// The table under the default protocol (the L1/L2 search bracket +/-1.5 disc depths).
-fn table_wide_bracket() -> &'static Table {
-    static T: OnceLock<Table> = OnceLock::new();
-    T.get_or_init(|| run(subject(), &Equalisation::default()).unwrap())
-}
+// The reference subject and the two tables, computed once for the test binary.
+use crate::golden::{subject, table, table_wide_bracket};
 
 // ---- the equalisation ----
 

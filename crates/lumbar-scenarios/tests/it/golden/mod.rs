@@ -39,17 +39,20 @@ pub(crate) const TABLE_8_1_REL_TOL: f64 = 0.10;
 /// QP's rounding, far below the tens of psi the thesis plots.
 const ACTIVITY_STEP_PSI: f64 = 0.05;
 
-fn subject() -> &'static Subject {
+/// The calibrated reference subject.
+pub(crate) fn subject() -> &'static Subject {
     static S: OnceLock<Subject> = OnceLock::new();
     S.get_or_init(|| Subject::from_toml_str(REFERENCE_SUBJECT).unwrap())
 }
 
-fn table() -> &'static Table {
+/// Table 8.1 under the calibration's protocol (the L1/L2 center searched within the disc).
+pub(crate) fn table() -> &'static Table {
     static T: OnceLock<Table> = OnceLock::new();
     T.get_or_init(|| run(subject(), &Equalisation::within_disc()).unwrap())
 }
 
-fn table_wide_bracket() -> &'static Table {
+/// Table 8.1 under the default protocol (the L1/L2 search bracket +/-1.5 disc depths).
+pub(crate) fn table_wide_bracket() -> &'static Table {
     static T: OnceLock<Table> = OnceLock::new();
     T.get_or_init(|| run(subject(), &Equalisation::default()).unwrap())
 }
