@@ -12,8 +12,7 @@
 //! disc bisector; compression is positive towards the joint below (ch. 6.2).
 //!
 //! Source data in other frames (`shared/data/anatomy` is +x anterior, origin at L5/S1, in
-//! millimetres) is converted once, when a fixture is built; [`MM_PER_IN`] is the only
-//! conversion factor and it is used only there.
+//! millimetres) is converted once, when a fixture is built, with [`MM_PER_IN`].
 //!
 //! # Units
 //!
@@ -21,6 +20,8 @@
 //! degrees at input and output. For statics these units are coherent, so no conversion factor
 //! appears inside the model. [`Angle`] stores radians and reads and writes degrees. Raw `f64`
 //! values carry their unit in their name (`_in`, `_lb`, `_psi`, `_deg`, `_inlb`, `_in2`).
+//! Results are converted to SI for users (N, N·m, mm, kPa) in one module, [`si`], with exact
+//! factors.
 //!
 //! ```
 //! use lumbar_geom::{Angle, Point2, Vec2};
@@ -38,6 +39,7 @@
 mod angle;
 mod line;
 mod point;
+pub mod si;
 mod units;
 
 pub use angle::Angle;
@@ -45,8 +47,8 @@ pub use line::{Circle, Line, LineCircle};
 pub use point::{Point2, Vec2};
 pub use units::{InchPounds, Inches, Pounds, Psi, SquareInches};
 
-/// Millimetres per inch, exact. Used only when importing millimetre source data.
-pub const MM_PER_IN: f64 = 25.4;
+/// Millimetres per inch, exact (also [`si::MM_PER_IN`]).
+pub const MM_PER_IN: f64 = si::MM_PER_IN;
 
 /// A length below which two points are taken to coincide, in inches (0.0001 in = 2.5 µm: far
 /// below any anatomical measurement, far above rounding error at human scale).
