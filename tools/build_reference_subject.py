@@ -311,6 +311,13 @@ if CALIBRATED:
 else:
     w('description = "Adult male (75 kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables; see docs/reference-subject.md"')
 w("")
+# The whole body's size, for scaling (Subject::scaled); the model itself does not use it.
+STATURE_MM = 1758.0
+w("[anthropometry]")
+w(f"stature_mm = {num(STATURE_MM)}")
+w(f"body_mass_kg = {num(BODY_MASS_KG)}")
+w(f"source = {q('stature: plausible_ranges.csv hip_shoulder_length row, its population (ANSUR II US Army males, BMI 18.5-24.9, n=1061, stature 1758 mm; SECONDARY), the population the hip-shoulder length comes from; body mass: the masses below' + (' (body_mass_kg ' + cal_src('body_mass_kg') + ')' if CALIBRATED else ' (ESTIMATE, 75 kg)'))}")
+w("")
 hx, hy = xy(float(hip_x["mean"]), float(hip_y["mean"]))
 w("[frame]")
 w(f"hip_joint_centre = {{ x_in = {num(hx)}, y_in = {num(hy)} }}")

@@ -54,6 +54,8 @@ CASES = [
     ("ligament-four-strands", "LigamentPattern: found 4 strands", "a midline ligament of four strands", lambda t: t[:t.index("[[ligament.strand]]\nname = \"ML5\"")]),
     ("ligament-not-at-own-level", "LigamentPattern: strand 2 does not act at its own level L2/L3", "strand 2 acting at level 3 only", lambda t: once(t, 'to = "L3_tip"\nlevels = ["L2/L3"]', 'to = "sacrum"\nlevels = ["L3/L4"]')),
     ("ligament-through-centre", "LigamentLeverArm: `ligament `midline`.strand[0] `ML1``: the strand's line passes 5.000e-4 in from the centre of rotation of L1/L2", "strand 1's line 0.0005 in from the L1/L2 centre of rotation", lambda t: once(once(t, "x_in = 2.47\ny_in = 4.48", "x_in = 2.47\ny_in = 5.0905"), "x_in = 1.99\ny_in = 3.29", "x_in = 1.99\ny_in = 5.0905")),
+    ("stature-in-metres", "OutOfRange: `anthropometry.stature_mm` is 1.758", "a stature given in metres", lambda t: once(t, "stature_mm = 1758.0", "stature_mm = 1.758")),
+    ("nan-body-mass", "NonFinite: `anthropometry.body_mass_kg`", "a NaN body mass", lambda t: once(t, "body_mass_kg = 77.0", "body_mass_kg = nan")),
     ("ligament-above-own-level", "LigamentPattern: strand 4 acts at L3/L4, above its own level L4/L5", "strand 4 acting above its level", lambda t: once(t, 'from = "L4_tip"\nto = "sacrum"\nlevels = ["L4/L5", "L5/S1"]', 'from = "L3_tip"\nto = "sacrum"\nlevels = ["L3/L4", "L4/L5", "L5/S1"]')),
 ]
 

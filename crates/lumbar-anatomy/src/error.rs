@@ -17,6 +17,15 @@ pub enum AnatomyError {
         /// The schema number in the file.
         found: u32,
     },
+    /// A subject without `[anthropometry]` cannot be scaled: its lengths and masses belong to
+    /// no stated size.
+    #[error(
+        "subject `{subject}` has no `[anthropometry]` (stature_mm, body_mass_kg, source): add the stature and body mass its lengths and masses belong to, then scale it"
+    )]
+    MissingAnthropometry {
+        /// The subject's name.
+        subject: String,
+    },
     /// A number that must be finite is not.
     #[error("`{field}` must be a finite number, got {value}")]
     NonFinite {

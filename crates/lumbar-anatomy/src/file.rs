@@ -14,8 +14,8 @@ use crate::ids::{
     Body, Level, LevelSet, MuscleGroup, MuscleId, PerLevel, PointId, StrandId, crosses,
 };
 use crate::subject::{
-    AttachmentPoint, LevelGeometry, Ligament, LigamentStrand, LoadModel, MIN_LIGAMENT_LEVER_ARM_IN,
-    Mass, ModelLimits, Muscle, Strand, Subject,
+    Anthropometry, AttachmentPoint, LevelGeometry, Ligament, LigamentStrand, LoadModel,
+    MIN_LIGAMENT_LEVER_ARM_IN, Mass, ModelLimits, Muscle, Strand, Subject,
 };
 
 /// The schema this version reads and writes.
@@ -28,6 +28,8 @@ pub(crate) struct SubjectFile {
     name: String,
     #[serde(default)]
     description: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    anthropometry: Option<AnthropometryEntry>,
     frame: FrameEntry,
     model: ModelEntry,
     load: LoadEntry,
@@ -43,6 +45,14 @@ pub(crate) struct SubjectFile {
 struct XyIn {
     x_in: f64,
     y_in: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct AnthropometryEntry {
+    stature_mm: f64,
+    body_mass_kg: f64,
+    source: String,
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -149,6 +159,11 @@ const MAX_DISC_INCLINATION_DEG: f64 = 80.0;
 const MAX_WEDGE_DEG: f64 = 30.0;
 /// Largest |rotation| of a strand's line of action (eq. B.33b), in degrees.
 const MAX_LINE_ROTATION_DEG: f64 = 89.0;
+/// The statures a subject file may state, mm: beyond any adult's (the scaling command asks for
+/// a plausible one, `crate::scale`).
+const FILE_STATURE_MM: (f64, f64) = (500.0, 2500.0);
+/// The body masses a subject file may state, kg.
+const FILE_BODY_MASS_KG: (f64, f64) = (10.0, 400.0);
 
 impl Subject {
     /// Parses and validates a subject file (TOML, schema 1).
@@ -194,6 +209,24 @@ impl Checker {
                 field: field(),
                 value,
                 valid: "a number > 0",
+            })
+        }
+    }
+
+    fn within(
+        field: impl Fn() -> String,
+        value: f64,
+        range: (f64, f64),
+        valid: &'static str,
+    ) -> Result<f64, AnatomyError> {
+        let value = Self::finite(&field, value)?;
+        if (range.0..=range.1).contains(&value) {
+            Ok(value)
+        } else {
+            Err(AnatomyError::OutOfRange {
+                field: field(),
+                value,
+                valid,
             })
         }
     }
@@ -448,9 +481,29 @@ impl SubjectFile {
             }
         }
 
+        let anthropometry = match self.anthropometry {
+            None => None,
+            Some(a) => Some(Anthropometry {
+                stature_mm: Checker::within(
+                    || "anthropometry.stature_mm".into(),
+                    a.stature_mm,
+                    FILE_STATURE_MM,
+                    "a stature of 500 to 2500 mm",
+                )?,
+                body_mass_kg: Checker::within(
+                    || "anthropometry.body_mass_kg".into(),
+                    a.body_mass_kg,
+                    FILE_BODY_MASS_KG,
+                    "a body mass of 10 to 400 kg",
+                )?,
+                source: a.source,
+            }),
+        };
+
         Ok(Subject {
             name: self.name,
             description: self.description,
+            anthropometry,
             frame_source: self.frame.source,
             levels,
             points,
@@ -637,6 +690,11 @@ impl SubjectFile {
             schema: SCHEMA,
             name: s.name.clone(),
             description: s.description.clone(),
+            anthropometry: s.anthropometry.as_ref().map(|a| AnthropometryEntry {
+                stature_mm: a.stature_mm,
+                body_mass_kg: a.body_mass_kg,
+                source: a.source.clone(),
+            }),
             frame: FrameEntry {
                 hip_joint_centre: XyIn {
                     x_in: 0.0,
@@ -805,6 +863,83 @@ impl SubjectDraft {
     /// Sets the distance from the hip to the shoulder along the hip-shoulder line.
     pub fn set_hip_shoulder_length(&mut self, length: Inches) {
         self.file.load.hip_shoulder_length_in = length.0;
+    }
+
+    /// Multiplies every length by `factor` about the hip joint centre (the frame's origin):
+    /// points, centres of rotation, disc depths and the hip-shoulder length. Angles keep
+    /// their values, so the shape is the same at another size.
+    pub fn scale_lengths(&mut self, factor: f64) {
+        let f = &mut self.file;
+        let h = f.frame.hip_joint_centre;
+        let scaled = |p: XyIn| XyIn {
+            x_in: h.x_in + factor * (p.x_in - h.x_in),
+            y_in: h.y_in + factor * (p.y_in - h.y_in),
+        };
+        for p in &mut f.point {
+            let q = scaled(XyIn {
+                x_in: p.x_in,
+                y_in: p.y_in,
+            });
+            (p.x_in, p.y_in) = (q.x_in, q.y_in);
+        }
+        for l in &mut f.level {
+            l.center_of_rotation = scaled(l.center_of_rotation);
+            l.disc_depth_in *= factor;
+        }
+        f.load.hip_shoulder_length_in *= factor;
+    }
+
+    /// Multiplies every mass's weight by `factor` (each keeps its fraction of the body mass),
+    /// and the body mass of `[anthropometry]` with them.
+    pub fn scale_masses(&mut self, factor: f64) {
+        for m in &mut self.file.mass {
+            m.weight_lb *= factor;
+        }
+        if let Some(a) = &mut self.file.anthropometry {
+            a.body_mass_kg *= factor;
+        }
+    }
+
+    /// Multiplies every muscle strand's cross-sectional area by `factor`.
+    pub fn scale_areas(&mut self, factor: f64) {
+        for st in self.file.muscle.iter_mut().flat_map(|m| &mut m.strand) {
+            st.area_in2 *= factor;
+        }
+    }
+
+    /// Sets the subject's stature and body mass, with their source.
+    pub fn set_anthropometry(&mut self, stature_mm: f64, body_mass_kg: f64, source: &str) {
+        self.file.anthropometry = Some(AnthropometryEntry {
+            stature_mm,
+            body_mass_kg,
+            source: source.to_owned(),
+        });
+    }
+
+    /// Sets the subject's name.
+    pub fn set_name(&mut self, name: &str) {
+        self.file.name = name.to_owned();
+    }
+
+    /// Appends `note` to the `source` of every item that carries numbers, so that each says
+    /// how it was derived.
+    pub fn note_in_every_source(&mut self, note: &str) {
+        let f = &mut self.file;
+        let sources = std::iter::once(&mut f.frame.source)
+            .chain(std::iter::once(&mut f.load.source))
+            .chain(f.level.iter_mut().map(|l| &mut l.source))
+            .chain(f.point.iter_mut().map(|p| &mut p.source))
+            .chain(f.mass.iter_mut().map(|m| &mut m.source))
+            .chain(
+                f.muscle
+                    .iter_mut()
+                    .flat_map(|m| &mut m.strand)
+                    .map(|s| &mut s.source),
+            );
+        for s in sources {
+            s.push_str("; ");
+            s.push_str(note);
+        }
     }
 
     /// Appends a note to the subject's description (say what was calibrated and how).

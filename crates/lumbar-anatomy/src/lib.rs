@@ -28,6 +28,7 @@
 mod error;
 mod file;
 mod ids;
+pub mod scale;
 mod subject;
 
 pub use error::AnatomyError;
@@ -36,6 +37,6 @@ pub use ids::{
     Body, Level, LevelSet, MuscleGroup, MuscleId, PerGroup, PerLevel, PointId, StrandId, crosses,
 };
 pub use subject::{
-    AttachmentPoint, LevelGeometry, Ligament, LigamentStrand, LoadModel, MIN_LIGAMENT_LEVER_ARM_IN,
-    Mass, ModelLimits, Muscle, Strand, Subject, Summary,
+    Anthropometry, AttachmentPoint, LevelGeometry, Ligament, LigamentStrand, LoadModel,
+    MIN_LIGAMENT_LEVER_ARM_IN, Mass, ModelLimits, Muscle, Strand, Subject, Summary,
 };

@@ -23,6 +23,7 @@ pub const MIN_LIGAMENT_LEVER_ARM_IN: f64 = 1e-3;
 pub struct Subject {
     pub(crate) name: String,
     pub(crate) description: String,
+    pub(crate) anthropometry: Option<Anthropometry>,
     pub(crate) frame_source: String,
     pub(crate) levels: PerLevel<LevelGeometry>,
     pub(crate) points: Vec<AttachmentPoint>,
@@ -32,6 +33,19 @@ pub struct Subject {
     pub(crate) masses: Vec<Mass>,
     pub(crate) load: LoadModel,
     pub(crate) model: ModelLimits,
+}
+
+/// The whole body's size, which the thesis's model does not use but scaling does
+/// ([`Subject::scaled`](crate::Subject::scaled)): the stature and the body mass that the
+/// subject's lengths and masses belong to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Anthropometry {
+    /// Standing height, mm.
+    pub stature_mm: f64,
+    /// Body mass, kg.
+    pub body_mass_kg: f64,
+    /// Where these numbers come from.
+    pub source: String,
 }
 
 /// The upright geometry of one IV joint (chapter 5.5, appendix A).
@@ -175,6 +189,11 @@ impl Subject {
     /// A free-text description of the subject.
     pub fn description(&self) -> &str {
         &self.description
+    }
+
+    /// The subject's stature and body mass, if its file gives them (`[anthropometry]`).
+    pub fn anthropometry(&self) -> Option<&Anthropometry> {
+        self.anthropometry.as_ref()
     }
 
     /// The upright geometry of each IV joint.

@@ -32,7 +32,7 @@
 use std::fmt;
 
 use lumbar_anatomy::{AnatomyError, Level, Subject, SubjectDraft};
-use lumbar_geom::{Inches, Point2, Pounds, Vec2};
+use lumbar_geom::{Inches, Point2, Vec2};
 use serde::Serialize;
 
 use crate::equalise::Equalisation;
@@ -412,9 +412,8 @@ pub fn apply_set(
                 }
             }
             if mass_scale != 1.0 {
-                for (name, w, _) in &masses {
-                    d.set_mass_weight(name, Pounds(w * mass_scale));
-                }
+                // Every segment mass and the stated body mass (`[anthropometry]`).
+                d.scale_masses(mass_scale);
             }
             if let Some(l) = hip_shoulder {
                 d.set_hip_shoulder_length(Inches(l / MM_PER_IN));

@@ -6,6 +6,7 @@ mod corruption;
 mod invalid;
 mod reference;
 mod round_trip;
+mod scale;
 
 pub(crate) const REFERENCE: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
