@@ -70,9 +70,9 @@ pub struct Problem {
     pub(crate) ineq_lower: Vec<f64>,
     /// `|a_i|` of each inequality row (scales the ratio test and the release rule).
     pub(crate) ineq_norms: Vec<f64>,
-    /// For a row with a single nonzero (`K_j >= 0` written as a row): `(j, a_ij)`; else
-    /// `(usize::MAX, 0)`. Its `J'a` is then one scaled row of `J`, not `n` dot products.
-    pub(crate) ineq_unit: Vec<(usize, f64)>,
+    /// For a row with a single nonzero (`K_j >= 0` written as a row): `Some((j, a_ij))`.
+    /// Its `J'a` is then one scaled row of `J`, not `n` dot products.
+    pub(crate) ineq_unit: Vec<Option<(usize, f64)>>,
     pub(crate) lower: Vec<f64>,
     pub(crate) upper: Vec<f64>,
     /// Every row's largest coefficient is 0 or within `[2^-40, 2^40]`: nothing for
@@ -300,8 +300,8 @@ impl Problem {
             .map(|a| {
                 let mut nz = a.iter().enumerate().filter(|(_, v)| **v != 0.0);
                 match (nz.next(), nz.next()) {
-                    (Some((j, &v)), None) => (j, v),
-                    _ => (usize::MAX, 0.0),
+                    (Some((j, &v)), None) => Some((j, v)),
+                    _ => None,
                 }
             })
             .collect();
@@ -495,7 +495,9 @@ impl Problem {
             }
             p.ineq_lower[i] *= f;
             p.ineq_norms[i] *= f;
-            p.ineq_unit[i].1 *= f;
+            if let Some((_, a)) = &mut p.ineq_unit[i] {
+                *a *= f;
+            }
         }
         Some((p, eq, ineq))
     }
