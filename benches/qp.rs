@@ -23,7 +23,7 @@ use clarabel::solver::{
 use criterion::{BenchmarkId, Criterion};
 use lumbar_anatomy::{Level, PerLevel, Subject};
 use lumbar_geom::{Angle, Pounds};
-use lumbar_qp::faer::{ColRef, Mat};
+use lumbar_qp::faer::{ColRef, Mat, MatRef};
 use lumbar_qp::{ActiveSetSolver, ConstraintId, Problem, Settings, Status};
 use lumbar_scenarios::REFERENCE_SUBJECT;
 use lumbar_scenarios::equalise::{Equalisation, equalise, fractions};
@@ -771,6 +771,103 @@ fn cache_hit_table(case: &Case, overhead: f64) {
     );
 }
 
+/// The model's QP step along the walks: a `Problem` built from the model's numbers (views of
+/// row-major data, as `Responder::problem` builds it) and solved warm, against one `Problem`
+/// updated in place (`set_hessian`, `set_linear`, `set_constant`, `set_inequalities`, as
+/// `Responder` does) and solved warm; quadprog's solve alone as the yardstick.
+fn model_step_table(case: &Case, overhead: f64) {
+    // the model's numbers of each problem, row-major as lumbar-statics hands them over:
+    // G, c, the constant, the rows, their lower sides
+    type Numbers = (Vec<f64>, Vec<f64>, f64, Vec<f64>, Vec<f64>);
+    let data: Vec<Numbers> = case
+        .problems
+        .iter()
+        .map(|p| {
+            let n = p.n();
+            let g = (0..n * n).map(|k| p.hessian()[(k / n, k % n)]).collect();
+            let a = p.inequality_matrix();
+            let rows = (0..a.nrows() * n).map(|k| a[(k / n, k % n)]).collect();
+            let c = p.linear().iter().copied().collect();
+            let b = p.inequality_lower().iter().copied().collect();
+            (g, c, p.constant(), rows, b)
+        })
+        .collect();
+    let views = |i: usize| {
+        let (g, c, _, a, b) = &data[i];
+        (
+            MatRef::from_row_major_slice(g, 7, 7),
+            ColRef::from_slice(c),
+            MatRef::from_row_major_slice(a, b.len(), 7),
+            ColRef::from_slice(b),
+        )
+    };
+    let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();
+    let mut kept = case.problems[0].clone();
+    let mut qps: Vec<Quadprog> = case.problems.iter().map(Quadprog::new).collect();
+    let mut ws: Vec<ConstraintId> = Vec::with_capacity(32);
+    let n = case.problems.len();
+    let mut samples = vec![[const { Vec::new() }; 3]; n];
+    for _ in 0..ROUNDS {
+        for run in &case.runs {
+            ws.clear();
+            for i in run.clone() {
+                let (g, c, a, b) = views(i);
+                let constant = data[i].2;
+                samples[i][0].push(once(overhead, || {
+                    let p = Problem::new(g, c)
+                        .unwrap()
+                        .with_constant(constant)
+                        .unwrap()
+                        .with_bounds(&[0.0; 7], &[f64::INFINITY; 7])
+                        .unwrap()
+                        .with_inequalities(a, b)
+                        .unwrap();
+                    solver.solve_from(&p, &ws).unwrap()
+                }));
+                ws.clear();
+                ws.extend_from_slice(solver.working_set());
+            }
+            ws.clear();
+            for i in run.clone() {
+                let (g, _, a, b) = views(i);
+                let (_, cv, constant, _, _) = &data[i];
+                samples[i][1].push(once(overhead, || {
+                    kept.set_hessian(g).unwrap();
+                    kept.set_linear(cv).unwrap();
+                    kept.set_constant(*constant).unwrap();
+                    kept.set_inequalities(a, b).unwrap();
+                    solver.solve_from(&kept, &ws).unwrap()
+                }));
+                ws.clear();
+                ws.extend_from_slice(solver.working_set());
+                qps[i].prepare();
+                samples[i][2].push(once(overhead, || qps[i].solve_prepared()));
+            }
+        }
+    }
+    let med = |k: usize| -> Vec<f64> { samples.iter().map(|s| median(&s[k])).collect() };
+    let (built, updated, q) = (med(0), med(1), med(2));
+    eprintln!(
+        "\n## {}: the model's QP step (the problem's data handed over, then a warm solve)",
+        case.name
+    );
+    eprintln!("| measure | median | p90 |");
+    eprintln!("| --- | --- | --- |");
+    for (name, v) in [
+        ("built (`Problem::new` + with_*) + warm solve (ns)", &built),
+        ("updated in place (set_*) + warm solve (ns)", &updated),
+        ("quadprog solve alone (ns)", &q),
+    ] {
+        eprintln!("| {name} | {:.0} | {:.0} |", median(v), quantile(v, 0.9));
+    }
+    let r = ratios(&updated, &built);
+    eprintln!(
+        "| updated / built, per problem | {:.3} | {:.3} |",
+        median(&r),
+        quantile(&r, 0.9)
+    );
+}
+
 fn ratio_tables() {
     let overhead = clock_overhead_ns();
     eprintln!("\n# lumbar-qp benchmark of record (clock overhead {overhead:.0} ns, subtracted)");
@@ -779,6 +876,7 @@ fn ratio_tables() {
         let t = time_case(case, overhead);
         report_case(case, &t, i < 2);
     }
+    model_step_table(&cases[0], overhead);
     cache_hit_table(&cases[0], overhead);
 
     let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();

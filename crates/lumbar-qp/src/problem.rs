@@ -170,21 +170,52 @@ fn row_factor(a: &[f64], b: f64) -> f64 {
     2f64.powi(e)
 }
 
-fn row_norms(normals: &[f64], n: usize) -> Vec<f64> {
-    normals
-        .chunks_exact(n)
-        .map(|a| {
-            let big = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            if big == 0.0 {
-                return 0.0;
-            }
-            big * a.iter().map(|v| (v / big) * (v / big)).sum::<f64>().sqrt()
-        })
-        .collect()
+fn row_norms(normals: &[f64], n: usize) -> impl Iterator<Item = f64> + '_ {
+    normals.chunks_exact(n).map(|a| {
+        let big = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if big == 0.0 {
+            return 0.0;
+        }
+        big * a.iter().map(|v| (v / big) * (v / big)).sum::<f64>().sqrt()
+    })
 }
 
 fn col_to_vec(c: ColRef<'_, f64>) -> Vec<f64> {
     (0..c.nrows()).map(|i| c[i]).collect()
+}
+
+/// Checks `G` (`n x n`, finite, symmetric to `SYMMETRY_TOLERANCE` relative) and writes
+/// `(G + G') / 2` into `out`, column-major (reusing its allocation); `out` is unchanged on error.
+fn symmetrised_hessian(
+    hessian: MatRef<'_, f64>,
+    n: usize,
+    out: &mut Vec<f64>,
+) -> Result<(), QpError> {
+    check_len("hessian rows", n, hessian.nrows())?;
+    check_len("hessian columns", n, hessian.ncols())?;
+    check_finite_mat("hessian", hessian)?;
+    let scale = (0..n)
+        .flat_map(|j| (0..n).map(move |i| (i, j)))
+        .fold(0.0_f64, |acc, (i, j)| acc.max(hessian[(i, j)].abs()));
+    for j in 0..n {
+        for i in (j + 1)..n {
+            let (lo, up) = (hessian[(i, j)], hessian[(j, i)]);
+            if (lo - up).abs() > SYMMETRY_TOLERANCE * scale.max(f64::MIN_POSITIVE) {
+                return Err(QpError::AsymmetricHessian {
+                    row: i,
+                    col: j,
+                    lower: lo,
+                    upper: up,
+                });
+            }
+        }
+    }
+    out.clear();
+    out.extend((0..n * n).map(|k| {
+        let (i, j) = (k % n, k / n);
+        0.5 * (hessian[(i, j)] + hessian[(j, i)])
+    }));
+    Ok(())
 }
 
 impl Problem {
@@ -199,33 +230,15 @@ impl Problem {
         if n == 0 {
             return Err(QpError::Empty);
         }
+        // (the order of the checks decides which error a problem with several faults gets)
         check_len("hessian rows", n, hessian.nrows())?;
         check_len("hessian columns", n, hessian.ncols())?;
         check_finite_mat("hessian", hessian)?;
         let linear = col_to_vec(linear);
         check_finite_vec("linear", &linear)?;
-        let scale = (0..n)
-            .flat_map(|j| (0..n).map(move |i| (i, j)))
-            .fold(0.0_f64, |acc, (i, j)| acc.max(hessian[(i, j)].abs()));
-        for j in 0..n {
-            for i in (j + 1)..n {
-                let (lo, up) = (hessian[(i, j)], hessian[(j, i)]);
-                if (lo - up).abs() > SYMMETRY_TOLERANCE * scale.max(f64::MIN_POSITIVE) {
-                    return Err(QpError::AsymmetricHessian {
-                        row: i,
-                        col: j,
-                        lower: lo,
-                        upper: up,
-                    });
-                }
-            }
-        }
-        let hessian: Vec<f64> = (0..n * n)
-            .map(|k| {
-                let (i, j) = (k % n, k / n);
-                0.5 * (hessian[(i, j)] + hessian[(j, i)])
-            })
-            .collect();
+        let mut stored = Vec::with_capacity(n * n);
+        symmetrised_hessian(hessian, n, &mut stored)?;
+        let hessian = stored;
         Ok(Self {
             hessian,
             linear,
@@ -254,6 +267,16 @@ impl Problem {
         Ok(self)
     }
 
+    /// Replaces the constant term in place.
+    ///
+    /// # Errors
+    /// [`QpError::NonFinite`] if `constant` is NaN or infinite; the problem is unchanged then.
+    pub fn set_constant(&mut self, constant: f64) -> Result<(), QpError> {
+        check_finite_vec("constant", &[constant])?;
+        self.constant = constant;
+        Ok(())
+    }
+
     /// Sets the equality block `A_E x = b_E` (`A_E` is `m_E x n`), replacing any previous one.
     ///
     /// # Errors
@@ -270,7 +293,7 @@ impl Problem {
         let rhs = col_to_vec(rhs);
         check_finite_vec("equalities.rhs", &rhs)?;
         self.eq_normals = transposed(matrix);
-        self.eq_norms = row_norms(&self.eq_normals, n);
+        self.eq_norms = row_norms(&self.eq_normals, n).collect();
         self.eq_rhs = rhs;
         self.rows_in_band = in_band(&self.eq_normals, n) && in_band(&self.ineq_normals, n);
         Ok(self)
@@ -286,32 +309,70 @@ impl Problem {
         matrix: MatRef<'_, f64>,
         lower: ColRef<'_, f64>,
     ) -> Result<Self, QpError> {
+        self.set_inequalities(matrix, lower)?;
+        Ok(self)
+    }
+
+    /// Replaces `G` in place (its storage reused: no allocation), with the checks of
+    /// [`Problem::new`]. The cheap update of a walk over postures, where `G` changes at every
+    /// step.
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`] if `G` is not `n x n`, [`QpError::NonFinite`],
+    /// [`QpError::AsymmetricHessian`]; the problem is unchanged then.
+    pub fn set_hessian(&mut self, hessian: MatRef<'_, f64>) -> Result<(), QpError> {
+        symmetrised_hessian(hessian, self.n(), &mut self.hessian)
+    }
+
+    /// Replaces the inequality block `A_I x >= b_I` in place, as
+    /// [`Problem::with_inequalities`] does, reusing the storage (no allocation when the number
+    /// of rows is unchanged).
+    ///
+    /// # Errors
+    /// [`QpError::DimensionMismatch`] or [`QpError::NonFinite`] naming the field; the problem
+    /// is unchanged then.
+    pub fn set_inequalities(
+        &mut self,
+        matrix: MatRef<'_, f64>,
+        lower: ColRef<'_, f64>,
+    ) -> Result<(), QpError> {
         let n = self.n();
         check_len("inequalities.matrix columns", n, matrix.ncols())?;
         check_len("inequalities.lower", matrix.nrows(), lower.nrows())?;
         check_finite_mat("inequalities.matrix", matrix)?;
-        let lower = col_to_vec(lower);
-        check_finite_vec("inequalities.lower", &lower)?;
-        self.ineq_normals = transposed(matrix);
-        self.ineq_norms = row_norms(&self.ineq_normals, n);
-        self.ineq_unit = self
-            .ineq_normals
-            .chunks_exact(n)
-            .map(|a| {
+        for i in 0..lower.nrows() {
+            let value = lower[i];
+            if !value.is_finite() {
+                return Err(QpError::NonFinite {
+                    field: "inequalities.lower",
+                    row: i,
+                    col: 0,
+                    value,
+                });
+            }
+        }
+        let rows = matrix.nrows();
+        self.ineq_normals.clear();
+        self.ineq_normals
+            .extend((0..rows * n).map(|k| matrix[(k / n, k % n)]));
+        self.ineq_norms.clear();
+        self.ineq_norms.extend(row_norms(&self.ineq_normals, n));
+        self.ineq_unit.clear();
+        self.ineq_unit
+            .extend(self.ineq_normals.chunks_exact(n).map(|a| {
                 let mut nz = a.iter().enumerate().filter(|(_, v)| **v != 0.0);
                 match (nz.next(), nz.next()) {
                     (Some((j, &v)), None) => Some((j, v)),
                     _ => None,
                 }
-            })
-            .collect();
-        let rows = matrix.nrows();
-        self.ineq_by_var = (0..rows * n)
-            .map(|k| matrix[(k % rows, k / rows)])
-            .collect();
-        self.ineq_lower = lower;
+            }));
+        self.ineq_by_var.clear();
+        self.ineq_by_var
+            .extend((0..rows * n).map(|k| matrix[(k % rows, k / rows)]));
+        self.ineq_lower.clear();
+        self.ineq_lower.extend((0..rows).map(|i| lower[i]));
         self.rows_in_band = in_band(&self.eq_normals, n) && in_band(&self.ineq_normals, n);
-        Ok(self)
+        Ok(())
     }
 
     /// Sets bounds `lower <= x <= upper`, one entry per variable; `-inf` / `+inf` mean no bound.

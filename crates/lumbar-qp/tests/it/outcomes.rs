@@ -363,3 +363,87 @@ fn the_unconstrained_minimum_needs_no_iteration() {
     assert!(s.working_set().is_empty());
     assert!((s.objective() + 5.0).abs() < 1e-15);
 }
+
+/// A problem updated in place (`set_hessian`, `set_linear`, `set_constant`,
+/// `set_inequalities`) is the problem built from the same numbers, derived data included
+/// (`Problem: PartialEq` compares every stored field), so its solve is the same to the bit;
+/// a rejected update names its field and leaves the problem as it was.
+#[test]
+fn a_problem_updated_in_place_is_the_problem_built_from_the_same_numbers() {
+    let build = |g: &lumbar_qp::faer::Mat<f64>,
+                 c: &[f64],
+                 k: f64,
+                 a: &lumbar_qp::faer::Mat<f64>,
+                 b: &[f64]| {
+        Problem::new(g.as_ref(), lumbar_qp::faer::ColRef::from_slice(c))
+            .unwrap()
+            .with_constant(k)
+            .unwrap()
+            .with_bounds(&[0.0, 0.0], &[f64::INFINITY, f64::INFINITY])
+            .unwrap()
+            .with_inequalities(a.as_ref(), lumbar_qp::faer::ColRef::from_slice(b))
+            .unwrap()
+    };
+    let first = build(
+        &mat![[2.0, 0.5], [0.5, 1.0]],
+        &[-1.0, -2.0],
+        3.0,
+        &mat![[-1.0, -1.0]],
+        &[-1.5],
+    );
+    // a second G (asymmetric by rounding), other rows: one of them a single-nonzero row
+    let (g, c, a, b) = (
+        mat![[4.0, 1.0 + 1e-13], [1.0, 3.0]],
+        [2.0, -7.0],
+        mat![[-1.0, -2.0], [0.0, 1e-60]],
+        [-4.0, -1.0],
+    );
+    let fresh = build(&g, &c, -1.0, &a, &b);
+    let mut updated = first.clone();
+    updated.set_hessian(g.as_ref()).unwrap();
+    updated.set_linear(&c).unwrap();
+    updated.set_constant(-1.0).unwrap();
+    updated
+        .set_inequalities(a.as_ref(), lumbar_qp::faer::ColRef::from_slice(&b))
+        .unwrap();
+    assert_eq!(updated, fresh);
+    let (mut s1, mut s2) = (solver(), solver());
+    assert_eq!(s1.solve(&fresh).unwrap(), Status::Optimal);
+    assert_eq!(s2.solve(&updated).unwrap(), Status::Optimal);
+    assert_eq!(s1.outcome(), s2.outcome());
+
+    let mut rejected = fresh.clone();
+    let err = rejected
+        .set_hessian(mat![[1.0, 0.5], [0.0, 1.0]].as_ref())
+        .unwrap_err();
+    assert!(matches!(
+        err,
+        QpError::AsymmetricHessian { row: 1, col: 0, .. }
+    ));
+    let err = rejected.set_hessian(mat![[1.0]].as_ref()).unwrap_err();
+    assert!(matches!(
+        err,
+        QpError::DimensionMismatch {
+            field: "hessian rows",
+            ..
+        }
+    ));
+    let err = rejected
+        .set_inequalities(
+            mat![[1.0, f64::NAN]].as_ref(),
+            lumbar_qp::faer::ColRef::from_slice(&[0.0]),
+        )
+        .unwrap_err();
+    assert!(matches!(
+        err,
+        QpError::NonFinite {
+            field: "inequalities.matrix",
+            ..
+        }
+    ));
+    assert!(rejected.set_constant(f64::INFINITY).is_err());
+    assert_eq!(
+        rejected, fresh,
+        "a rejected update leaves the problem unchanged"
+    );
+}
