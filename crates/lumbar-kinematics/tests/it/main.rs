@@ -6,5 +6,6 @@ mod against_thesis;
 mod bodies;
 mod common;
 mod errors;
+mod posture_api;
 mod properties;
 mod report;

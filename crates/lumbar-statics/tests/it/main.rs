@@ -5,6 +5,7 @@
 mod errors;
 mod oracle;
 mod properties;
+mod thesis_equations;
 
 use lumbar_anatomy::{Level, PerGroup, PerLevel, Subject};
 use lumbar_geom::{Angle, Point2, Vec2};
