@@ -3,9 +3,11 @@
 #![allow(clippy::unwrap_used)]
 
 mod corruption;
+mod ids;
 mod invalid;
 mod reference;
 mod round_trip;
+mod subject_api;
 
 pub(crate) const REFERENCE: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
