@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Builds fixtures/subjects/reference.toml from the public data in ../shared/data/anatomy.
+"""Builds fixtures/subjects/reference.toml from the public data in ../shared/data/anatomy, and
+the variant subjects fixtures/subjects/variants/*.toml (the reference with named, sourced edits).
 
 Run from the repository root:  python3 tools/build_reference_subject.py [--check]
 
@@ -9,11 +10,12 @@ here: the data is millimetres, +x anterior, +y superior, origin at the L5/S1 joi
 fixture is inches on the thesis's axes (+x posterior, +y superior), origin at L5/S1, with the
 hip joint centre given in [frame] (the subject loader moves the origin there).
 docs/reference-subject.md explains every choice; the estimates are marked ESTIMATE.
-With --check it only verifies that the committed fixture equals what it would write.
+With --check it only verifies that the committed fixture and variants equal what it would write.
 """
 import csv
 import math
 import pathlib
+import re
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -125,6 +127,73 @@ def point(name):
     return name
 
 
+STRAND_CSV = "shared/data/anatomy/thesis_strands_sagittal.csv"
+LANDMARK_CSV = "shared/data/anatomy/thesis_landmarks_sagittal.csv"
+
+# ---------------------------------------------------------------- latissimus dorsi's own points
+# Thesis ch. 5 lists latissimus dorsi's vertebral point (5) and sacral point (14) apart from the
+# midline ligament's (6, 17), and its pelvic point (15) apart from the deep erector spinae's (21).
+# Lumbar_C_210 has no latissimus dorsi: each point is a data row of thesis_landmarks_sagittal.csv,
+# chosen and checked against the lever arms of a public model's latissimus dorsi about its joint
+# centres (population_ranges.csv latissimus_dorsi_lever_arm_ammr). No calibration parameter moves
+# them (the calibration moves midline_sacrum and the *_SP_tip_est points).
+population = {r["quantity"]: r for r in rows("population_ranges.csv")}
+LD_AMMR = population["latissimus_dorsi_lever_arm_ammr"]
+LD_AMMR_LUMBAR_MM = tuple(float(v) for v in re.search(r"lumbar elements (\d+)-(\d+)", LD_AMMR["mean"]).groups())
+LD_AMMR_ILIAC_MM = [float(v) for v in re.search(r"iliac element ([\d, ]+) \(", LD_AMMR["mean"]).group(1).split(",")]
+LD_AMMR_ROUNDING_MM = 0.5  # the row's lever arms are whole millimetres
+LD_CREST_SITES = ["deepES_iliac_crest", "ILsup_1_pelvis", "ILsup_2_pelvis", "ILsup_3_pelvis", "QL_iliac"]
+
+
+def mm(name):
+    r = landmarks[name]
+    return (float(r["x_rel_L5S1_mm"]), float(r["y_rel_L5S1_mm"]))
+
+
+def lever_arm_mm(centre, a, b):
+    """Distance (mm) of a centre of rotation from the line through a and b (data frame)."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return abs(dx * (centre[1] - a[1]) - dy * (centre[0] - a[0])) / math.hypot(dx, dy)
+
+
+def ld_lever_arms(end, levels):
+    return [lever_arm_mm(jc[l], mm("LD_rib10_thoracic"), end) for l in levels]
+
+
+def arms(values):
+    return ", ".join(f"{v:.1f}" for v in values)
+
+
+jc = {l: (float(joints[DATA_LEVEL[l]]["x_rel_L5S1_mm"]), float(joints[DATA_LEVEL[l]]["y_rel_L5S1_mm"])) for l in LEVELS}
+LD_POINTS = {}  # name: (body, (x_mm, y_mm), source)
+lo, hi = LD_AMMR_LUMBAR_MM
+for k in range(2, 6):
+    lv = LEVELS[:k - 1]
+    d = ld_lever_arms(mm(f"L{k}_SP_MF"), lv)
+    assert all(lo - LD_AMMR_ROUNDING_MM <= v <= hi + LD_AMMR_ROUNDING_MM for v in d), (k, d)
+    LD_POINTS[f"L{k}_LD"] = (f"L{k}", mm(f"L{k}_SP_MF"),
+        f"ESTIMATE: latissimus dorsi's vertebral point on L{k} (thesis ch. 5 point 5), the centroid of its attachment on the spinous process taken at {LANDMARK_CSV} L{k}_SP_MF ({landmarks[f'L{k}_SP_MF']['status']}: {landmarks[f'L{k}_SP_MF']['derivation']}); "
+        f"not calibrated. Check: the strand from LD_rib10_thoracic passes {arms(d)} mm from the centre{'s of rotation ' + lv[0] + '..' + lv[-1] if len(lv) > 1 else ' of rotation ' + lv[0]}, inside population_ranges.csv latissimus_dorsi_lever_arm_ammr (lumbar elements {lo:.0f}-{hi:.0f} mm)")
+d = ld_lever_arms(mm("midline_sacrum"), LEVELS)
+LD_POINTS["LD_sacrum"] = ("pelvis", mm("midline_sacrum"),
+    f"ESTIMATE: latissimus dorsi's sacral point (thesis ch. 5 point 14) on the dorsal sacrum near the median crest, taken at {LANDMARK_CSV} midline_sacrum ({landmarks['midline_sacrum']['status']}: {landmarks['midline_sacrum']['derivation']}), the uncalibrated data row; "
+    f"not calibrated (the midline ligament's calibrated point is midline_sacrum). The strand passes {arms(d)} mm from the centres of rotation L1/L2..L5/S1 (population_ranges.csv latissimus_dorsi_lever_arm_ammr: lumbar elements {lo:.0f}-{hi:.0f} mm at L1/L2..L4/L5)")
+fits = []
+for site in LD_CREST_SITES:
+    d = ld_lever_arms(mm(site), LEVELS)
+    fits.append((math.sqrt(sum((a - b) ** 2 for a, b in zip(d, LD_AMMR_ILIAC_MM)) / len(d)), site, d))
+rms_mm, site, d = min(fits)
+LD_POINTS["LD_iliac_crest"] = ("pelvis", mm(site),
+    f"ESTIMATE: latissimus dorsi's iliac point (thesis ch. 5 point 15) on the posterior iliac crest, taken at {LANDMARK_CSV} {site} ({landmarks[site]['status']}: {landmarks[site]['derivation']}): "
+    f"of the Christophy crest sites {', '.join(LD_CREST_SITES)}, the one whose strand from LD_rib10_thoracic best matches population_ranges.csv latissimus_dorsi_lever_arm_ammr iliac element "
+    f"({arms(LD_AMMR_ILIAC_MM)} mm at L1/L2..L5/S1): {arms(d)} mm, RMS difference {rms_mm:.1f} mm; not calibrated")
+
+
+def ld_point(name):
+    assert name in LD_POINTS, name
+    return name
+
+
 # ---------------------------------------------------------------- strands
 # (muscle, group, muscle source, [(strand name, from, to, area_in2, levels, rotation_deg, source)])
 ALL = LEVELS
@@ -133,8 +202,6 @@ def levels_from(k):        # a strand from L_k (or the thorax, k = 0 or 1) down 
 def levels_above(k):       # a strand from the thorax down to L_k
     return LEVELS[:k - 1]
 
-STRAND_CSV = "shared/data/anatomy/thesis_strands_sagittal.csv"
-LANDMARK_CSV = "shared/data/anatomy/thesis_landmarks_sagittal.csv"
 
 muscles = []
 
@@ -165,13 +232,13 @@ muscles.append(("iliocostalis_lumborum_superficial", "erector_spinae", "thesis c
 muscles.append(("quadratus_lumborum", "quadratus_lumborum", "thesis ch. 5 (Fig. 5.10): one strand, 12th rib to iliac crest and iliolumbar ligament; 1.4 in^2; eqs. B.23-B.24", [
     ("QL", point("QL_rib12"), point("QL_iliac"), 1.4, ALL, 0.0, f"thesis ch. 5: 1.4 in^2; ends from {STRAND_CSV} row QL (all 20 Christophy QL fascicles lumped)")]))
 
-ld = [("pelvic", point("LD_rib10_thoracic"), point("deepES_iliac_crest"), 1.22, ALL, 0.0,
-       f"thesis ch. 5: pelvic part 1.22 in^2; ends from {STRAND_CSV} row LDp (ESTIMATE: Lumbar_C_210 has no latissimus; pelvic origin approximated by the posterior iliac crest)")]
+ld = [("pelvic", point("LD_rib10_thoracic"), ld_point("LD_iliac_crest"), 1.22, ALL, 0.0,
+       f"thesis ch. 5: pelvic part 1.22 in^2; thoracic end from {STRAND_CSV} row LDp (ESTIMATE: Lumbar_C_210 has no latissimus); iliac end LD_iliac_crest (thesis point 15, apart from the deep erector spinae's 21)")]
 for k in range(2, 6):
-    ld.append((f"L{k}", point("LD_rib10_thoracic"), point(f"L{k}_SP_tip_est"), 2.65 / 5, levels_above(k), 0.0,
-               f"thesis ch. 5: vertebral part 2.65 in^2 / 5; ends from {STRAND_CSV} row LDv{k-1}(L{k}) (ESTIMATE)"))
-ld.append(("sacrum", point("LD_rib10_thoracic"), point("midline_sacrum"), 2.65 / 5, ALL, 0.0,
-           f"thesis ch. 5: vertebral part 2.65 in^2 / 5; ends from {STRAND_CSV} row LDv5(S) (ESTIMATE)"))
+    ld.append((f"L{k}", point("LD_rib10_thoracic"), ld_point(f"L{k}_LD"), 2.65 / 5, levels_above(k), 0.0,
+               f"thesis ch. 5: vertebral part 2.65 in^2 / 5; thoracic end from {STRAND_CSV} row LDv{k-1}(L{k}) (ESTIMATE); vertebral end L{k}_LD (thesis point 5, apart from the midline's 6)"))
+ld.append(("sacrum", point("LD_rib10_thoracic"), ld_point("LD_sacrum"), 2.65 / 5, ALL, 0.0,
+           f"thesis ch. 5: vertebral part 2.65 in^2 / 5; thoracic end from {STRAND_CSV} row LDv5(S) (ESTIMATE); sacral end LD_sacrum (thesis point 14, apart from the midline's 17)"))
 # Eq. B.25 orders the strands L2..L5, pelvic, sacrum; the order does not change any sum.
 muscles.append(("latissimus_dorsi", "latissimus_dorsi", "thesis ch. 5 (Fig. 5.11): line of action on the 10th rib near the spine; pelvic part one strand, vertebral part five strands (L2-L5, sacrum); eqs. B.25-B.26", ld))
 
@@ -296,137 +363,190 @@ hip_x = rng("hip_centre_rel_L5S1_x")
 hip_y = rng("hip_centre_rel_L5S1_y")
 
 # ---------------------------------------------------------------- write
-out = []
-w = out.append
-w("# The reference subject: the thesis's lumbar spine model rebuilt from public anatomy.")
-w("# Generated by tools/build_reference_subject.py from ../shared/data/anatomy; edit the script, not")
-w("# this file, unless you calibrate (then say so in docs/reference-subject.md).")
-w("# Units: inches, pounds, lb/in^2, degrees. Axes: +x posterior (the subject faces -x), +y superior.")
-w("# Coordinates below have their origin at the L5/S1 joint centre; [frame] gives the hip joint")
-w("# centre in the same coordinates, and the loader moves the origin there (appendix A).")
-w("schema = 1")
-w('name = "reference"')
-if CALIBRATED:
-    w(f'description = "Adult male ({BODY_MASS_KG} kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables, CALIBRATED (lumbar calibrate, five parameters) to the 0, 100, 400 lb rows of Table 8.1; see docs/reference-subject.md"')
-else:
-    w('description = "Adult male (75 kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables; see docs/reference-subject.md"')
-w("")
-# The whole body's size, for scaling (Subject::scaled); the model itself does not use it.
 STATURE_MM = 1758.0
-w("[anthropometry]")
-w(f"stature_mm = {num(STATURE_MM)}")
-w(f"body_mass_kg = {num(BODY_MASS_KG)}")
-w(f"source = {q('stature: plausible_ranges.csv hip_shoulder_length row, its population (ANSUR II US Army males, BMI 18.5-24.9, n=1061, stature 1758 mm; SECONDARY), the population the hip-shoulder length comes from; body mass: the masses below' + (' (body_mass_kg ' + cal_src('body_mass_kg') + ')' if CALIBRATED else ' (ESTIMATE, 75 kg)'))}")
-w("")
-hx, hy = xy(float(hip_x["mean"]), float(hip_y["mean"]))
-w("[frame]")
-w(f"hip_joint_centre = {{ x_in = {num(hx)}, y_in = {num(hy)} }}")
-w(f"source = {q('plausible_ranges.csv hip_centre_rel_L5S1_x/_y (DERIVED from pelvic tilt 13.5 deg, sacral slope 39.5 deg, pelvic thickness 105 mm): hip ' + hip_x['mean'] + ' mm anterior, ' + hip_y['mean'][1:] + ' mm inferior of L5/S1; calibration candidate' + ('; not calibrated (Table 8.1 hardly depends on it)' if CALIBRATED else ''))}")
-w("")
-w("[model]")
-w("reaction_fraction_limit = 1.5")
-w(f"source = {q('thesis ch. 6.2 allows +/-0.4 of the disc size; a reconstructed subject may need more (Table 8.1 search bracket +/-1.5)')}")
-w("")
-w("[load]")
-w(f"hip_shoulder_length_in = {num(round(inch(float(hs['mean'])), 4))}")
-w(f"source = {q('plausible_ranges.csv hip_shoulder_length ' + hs['mean'] + ' mm (ANSUR II males, SECONDARY); the load hangs from the shoulder on the hip-shoulder line, arms vertical' + ('; not calibrated (the best-backed of the candidates)' if CALIBRATED else ''))}")
-for l, x, y, g, w_i, w_t, d, src in levels_out:
+
+
+# A variant is the calibrated reference with named, sourced edits (VARIANTS below); it is not
+# recalibrated. render(None) is the reference subject.
+def render(variant=None):
+    out = []
+    w = out.append
+    w("# The reference subject: the thesis's lumbar spine model rebuilt from public anatomy.")
+    w("# Generated by tools/build_reference_subject.py from ../shared/data/anatomy; edit the script, not")
+    w("# this file, unless you calibrate (then say so in docs/reference-subject.md).")
+    w("# Units: inches, pounds, lb/in^2, degrees. Axes: +x posterior (the subject faces -x), +y superior.")
+    w("# Coordinates below have their origin at the L5/S1 joint centre; [frame] gives the hip joint")
+    w("# centre in the same coordinates, and the loader moves the origin there (appendix A).")
+    w("schema = 1")
+    if variant:
+        w(f'name = "{variant["name"]}"')
+        w(f"description = {q(variant['description'])}")
+    elif CALIBRATED:
+        w('name = "reference"')
+        w(f'description = "Adult male ({BODY_MASS_KG} kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables, CALIBRATED (lumbar calibrate, five parameters) to the 0, 100, 400 lb rows of Table 8.1; see docs/reference-subject.md"')
+    else:
+        w('name = "reference"')
+        w('description = "Adult male (75 kg, 1.76 m) rebuilt from Christophy et al. 2012 (Lumbar_C_210) and anthropometric tables; see docs/reference-subject.md"')
     w("")
-    w("[[level]]")
-    w(f'level = "{l}"')
-    w(f"center_of_rotation = {{ x_in = {num(x)}, y_in = {num(y)} }}")
-    w(f"disc_inclination_deg = {num(g)}")
-    w(f"wedge_initial_deg = {num(w_i)}")
-    w(f"wedge_terminal_deg = {num(w_t)}")
-    w(f"disc_depth_in = {num(d)}")
-    w(f"source = {q(src)}")
-order = [n for n in BODY if n in used_points]
-for name in order:
-    r = landmarks[name]
-    x, y = xy(float(r["x_rel_L5S1_mm"]), float(r["y_rel_L5S1_mm"]))
-    status = "ESTIMATE: " if r["status"] == "estimated" else ""
-    if CALIBRATED and name.endswith("_SP_tip_est"):
-        # L1..L5: the calibrated offset behind the multifidus spinous insertion, same height;
-        # T11, T12 move with L1's tip (the data's tips are the insertions + 15 mm).
-        off = cal("spinous_tip_offset_mm")
-        if name.startswith("L"):
-            mf = landmarks[name.replace("SP_tip_est", "SP_MF")]
-            x, y = xy(float(mf["x_rel_L5S1_mm"]) - off, float(r["y_rel_L5S1_mm"]))
-        else:
-            l1, l1mf = landmarks["L1_SP_tip_est"], landmarks["L1_SP_MF"]
-            shift = (float(l1mf["x_rel_L5S1_mm"]) - off) - float(l1["x_rel_L5S1_mm"])
-            x, y = xy(float(r["x_rel_L5S1_mm"]) + shift, float(r["y_rel_L5S1_mm"]))
-        status = cal_src("spinous_tip_offset_mm") + "; uncalibrated: ESTIMATE: "
-    if CALIBRATED and name == "midline_sacrum":
-        post = cal("midline_sacral_point_posterior_mm")
-        (x1, y1), (x2, y2) = SACRAL_LINE_MM
-        t = (-post - x1) / (x2 - x1)
-        x, y = xy(-post, y1 + t * (y2 - y1))
-        status = cal_src("midline_sacral_point_posterior_mm") + " (its height on the line MF_sacral_P1-P4); uncalibrated: "
+    # The whole body's size, for scaling (Subject::scaled); the model itself does not use it.
+    w("[anthropometry]")
+    w(f"stature_mm = {num(STATURE_MM)}")
+    w(f"body_mass_kg = {num(BODY_MASS_KG)}")
+    w(f"source = {q('stature: plausible_ranges.csv hip_shoulder_length row, its population (ANSUR II US Army males, BMI 18.5-24.9, n=1061, stature 1758 mm; SECONDARY), the population the hip-shoulder length comes from; body mass: the masses below' + (' (body_mass_kg ' + cal_src('body_mass_kg') + ')' if CALIBRATED else ' (ESTIMATE, 75 kg)'))}")
     w("")
-    w("[[point]]")
-    w(f'name = "{name}"')
-    w(f'body = "{BODY[name]}"')
-    w(f"x_in = {num(x)}")
-    w(f"y_in = {num(y)}")
-    w(f"source = {q(status + LANDMARK_CSV + ' ' + name + ' (' + r['status'] + ': ' + r['derivation'] + ')')}")
-for name, body, x_mm, y_mm, src in extra_points:
-    x, y = xy(x_mm, y_mm)
+    hx, hy = xy(float(hip_x["mean"]), float(hip_y["mean"]))
+    w("[frame]")
+    w(f"hip_joint_centre = {{ x_in = {num(hx)}, y_in = {num(hy)} }}")
+    w(f"source = {q('plausible_ranges.csv hip_centre_rel_L5S1_x/_y (DERIVED from pelvic tilt 13.5 deg, sacral slope 39.5 deg, pelvic thickness 105 mm): hip ' + hip_x['mean'] + ' mm anterior, ' + hip_y['mean'][1:] + ' mm inferior of L5/S1; calibration candidate' + ('; not calibrated (Table 8.1 hardly depends on it)' if CALIBRATED else ''))}")
     w("")
-    w("[[point]]")
-    w(f'name = "{name}"')
-    w(f'body = "{body}"')
-    w(f"x_in = {num(x)}")
-    w(f"y_in = {num(y)}")
-    w(f"source = {q(src)}")
-for name, pt, wt, src in masses:
+    w("[model]")
+    w("reaction_fraction_limit = 1.5")
+    w(f"source = {q('thesis ch. 6.2 allows +/-0.4 of the disc size; a reconstructed subject may need more (Table 8.1 search bracket +/-1.5)')}")
     w("")
-    w("[[mass]]")
-    w(f'name = "{name}"')
-    w(f'point = "{pt}"')
-    w(f"weight_lb = {num(wt)}")
-    w(f"source = {q(src)}")
-for mname, group, msrc, strands in muscles:
-    w("")
-    w("[[muscle]]")
-    w(f'name = "{mname}"')
-    w(f'group = "{group}"')
-    w(f"source = {q(msrc)}")
-    for sname, frm, to, area, lv, rot, src in strands:
+    w("[load]")
+    w(f"hip_shoulder_length_in = {num(round(inch(float(hs['mean'])), 4))}")
+    w(f"source = {q('plausible_ranges.csv hip_shoulder_length ' + hs['mean'] + ' mm (ANSUR II males, SECONDARY); the load hangs from the shoulder on the hip-shoulder line, arms vertical' + ('; not calibrated (the best-backed of the candidates)' if CALIBRATED else ''))}")
+    for l, x, y, g, w_i, w_t, d, src in levels_out:
         w("")
-        w("[[muscle.strand]]")
-        w(f'name = "{sname}"')
+        w("[[level]]")
+        w(f'level = "{l}"')
+        w(f"center_of_rotation = {{ x_in = {num(x)}, y_in = {num(y)} }}")
+        w(f"disc_inclination_deg = {num(g)}")
+        w(f"wedge_initial_deg = {num(w_i)}")
+        w(f"wedge_terminal_deg = {num(w_t)}")
+        w(f"disc_depth_in = {num(d)}")
+        w(f"source = {q(src)}")
+    order = [n for n in BODY if n in used_points]
+    for name in order:
+        r = landmarks[name]
+        x, y = xy(float(r["x_rel_L5S1_mm"]), float(r["y_rel_L5S1_mm"]))
+        status = "ESTIMATE: " if r["status"] == "estimated" else ""
+        if CALIBRATED and name.endswith("_SP_tip_est"):
+            # L1..L5: the calibrated offset behind the multifidus spinous insertion, same height;
+            # T11, T12 move with L1's tip (the data's tips are the insertions + 15 mm).
+            off = cal("spinous_tip_offset_mm")
+            if name.startswith("L"):
+                mf = landmarks[name.replace("SP_tip_est", "SP_MF")]
+                x, y = xy(float(mf["x_rel_L5S1_mm"]) - off, float(r["y_rel_L5S1_mm"]))
+            else:
+                l1, l1mf = landmarks["L1_SP_tip_est"], landmarks["L1_SP_MF"]
+                shift = (float(l1mf["x_rel_L5S1_mm"]) - off) - float(l1["x_rel_L5S1_mm"])
+                x, y = xy(float(r["x_rel_L5S1_mm"]) + shift, float(r["y_rel_L5S1_mm"]))
+            status = cal_src("spinous_tip_offset_mm") + "; uncalibrated: ESTIMATE: "
+        if CALIBRATED and name == "midline_sacrum":
+            post = cal("midline_sacral_point_posterior_mm")
+            (x1, y1), (x2, y2) = SACRAL_LINE_MM
+            t = (-post - x1) / (x2 - x1)
+            x, y = xy(-post, y1 + t * (y2 - y1))
+            status = cal_src("midline_sacral_point_posterior_mm") + " (its height on the line MF_sacral_P1-P4); uncalibrated: "
+        w("")
+        w("[[point]]")
+        w(f'name = "{name}"')
+        w(f'body = "{BODY[name]}"')
+        w(f"x_in = {num(x)}")
+        w(f"y_in = {num(y)}")
+        w(f"source = {q(status + LANDMARK_CSV + ' ' + name + ' (' + r['status'] + ': ' + r['derivation'] + ')')}")
+    for name, (body, (x_mm, y_mm), src) in LD_POINTS.items():
+        x, y = xy(x_mm, y_mm)
+        w("")
+        w("[[point]]")
+        w(f'name = "{name}"')
+        w(f'body = "{body}"')
+        w(f"x_in = {num(x)}")
+        w(f"y_in = {num(y)}")
+        w(f"source = {q(src)}")
+    for name, body, x_mm, y_mm, src in extra_points:
+        x, y = xy(x_mm, y_mm)
+        w("")
+        w("[[point]]")
+        w(f'name = "{name}"')
+        w(f'body = "{body}"')
+        w(f"x_in = {num(x)}")
+        w(f"y_in = {num(y)}")
+        w(f"source = {q(src)}")
+    for name, pt, wt, src in masses:
+        w("")
+        w("[[mass]]")
+        w(f'name = "{name}"')
+        w(f'point = "{pt}"')
+        w(f"weight_lb = {num(wt)}")
+        w(f"source = {q(src)}")
+    for mname, group, msrc, strands in muscles:
+        w("")
+        w("[[muscle]]")
+        w(f'name = "{mname}"')
+        w(f'group = "{group}"')
+        w(f"source = {q(msrc)}")
+        for sname, frm, to, area, lv, rot, src in strands:
+            if variant and mname in variant["area_scale"]:
+                scale, why = variant["area_scale"][mname]
+                src = f"VARIANT {variant['name']}: area {area!r} in^2 x {scale:.6f} ({why}); was: " + src
+                area = round(area * scale, 6)
+            w("")
+            w("[[muscle.strand]]")
+            w(f'name = "{sname}"')
+            w(f'from = "{frm}"')
+            w(f'to = "{to}"')
+            w(f"area_in2 = {num(area)}")
+            w("levels = [" + ", ".join(f'"{x}"' for x in lv) + "]")
+            if rot:
+                w(f"line_rotation_deg = {num(rot)}")
+            w(f"source = {q(src)}")
+    w("")
+    w("[ligament]")
+    w('name = "midline"')
+    w(f"source = {q('thesis ch. 5 (Midline, Fig. 5.14) and eqs. B.39-B.43: L1 to L2 to L3 one strand; L3, L4, L5 each a strand to the sacrum. ESTIMATE: Lumbar_C_210 has no ligaments; spinous tips estimated')}")
+    for name, frm, to, lv in ligament:
+        w("")
+        w("[[ligament.strand]]")
+        w(f'name = "{name}"')
         w(f'from = "{frm}"')
         w(f'to = "{to}"')
-        w(f"area_in2 = {num(area)}")
         w("levels = [" + ", ".join(f'"{x}"' for x in lv) + "]")
-        if rot:
-            w(f"line_rotation_deg = {num(rot)}")
-        w(f"source = {q(src)}")
-w("")
-w("[ligament]")
-w('name = "midline"')
-w(f"source = {q('thesis ch. 5 (Midline, Fig. 5.14) and eqs. B.39-B.43: L1 to L2 to L3 one strand; L3, L4, L5 each a strand to the sacrum. ESTIMATE: Lumbar_C_210 has no ligaments; spinous tips estimated')}")
-for name, frm, to, lv in ligament:
-    w("")
-    w("[[ligament.strand]]")
-    w(f'name = "{name}"')
-    w(f'from = "{frm}"')
-    w(f'to = "{to}"')
-    w("levels = [" + ", ".join(f'"{x}"' for x in lv) + "]")
-    tips = f"spinous tips = Christophy multifidus insertions moved {cal('spinous_tip_offset_mm') if CALIBRATED else 15} mm posterior" + (", CALIBRATED" if CALIBRATED else "")
-    sac = "; sacral point CALIBRATED" if CALIBRATED and name in ("ML3", "ML4", "ML5") else ""
-    w(f"source = {q('ESTIMATE: ends from ' + STRAND_CSV + ' row ' + name + ' (' + tips + sac + ')')}")
-text = "\n".join(out) + "\n"
+        tips = f"spinous tips = Christophy multifidus insertions moved {cal('spinous_tip_offset_mm') if CALIBRATED else 15} mm posterior" + (", CALIBRATED" if CALIBRATED else "")
+        sac = "; sacral point CALIBRATED" if CALIBRATED and name in ("ML3", "ML4", "ML5") else ""
+        w(f"source = {q('ESTIMATE: ends from ' + STRAND_CSV + ' row ' + name + ' (' + tips + sac + ')')}")
+    return "\n".join(out) + "\n"
+
+
+# ---------------------------------------------------------------- variants
+# Each variant: the reference (as calibrated) with named edits, each with its source; written to
+# fixtures/subjects/variants/NAME.toml and covered by --check.
+IN2_PER_CM2 = 1.0 / 6.4516
+LD_PCSA = population["latissimus_dorsi_pcsa"]
+LD_THESIS_AREA_IN2 = 1.22 + 2.65
+VARIANTS = [
+    {
+        "name": "latissimus-measured-pcsa",
+        "description": "The calibrated reference subject with one edit: latissimus dorsi at its measured physiological cross-section, "
+                       f"{LD_PCSA['mean']} cm^2 for the whole muscle (population_ranges.csv latissimus_dorsi_pcsa) instead of the thesis's "
+                       f"{LD_THESIS_AREA_IN2:.2f} in^2 ({LD_THESIS_AREA_IN2 / IN2_PER_CM2:.1f} cm^2), its six strands keeping the thesis's proportions; "
+                       "not recalibrated. See docs/thesis-gaps.md",
+        "area_scale": {
+            "latissimus_dorsi": (float(LD_PCSA["mean"]) * IN2_PER_CM2 / LD_THESIS_AREA_IN2,
+                                 f"population_ranges.csv latissimus_dorsi_pcsa {LD_PCSA['mean']} cm^2, {LD_PCSA['sd_or_range']}, {LD_PCSA['population']}, "
+                                 f"{LD_PCSA['method']} ({LD_PCSA['status'].split(';')[0]}), over the thesis's {LD_THESIS_AREA_IN2:.2f} in^2"),
+        },
+    },
+]
+VARIANT_DIR = ROOT / "fixtures" / "subjects" / "variants"
+
+text = render()
+variant_texts = {VARIANT_DIR / f"{v['name']}.toml": render(v) for v in VARIANTS} if CALIBRATED else {}
 
 if "--uncalibrated" in sys.argv:
     path = pathlib.Path(sys.argv[sys.argv.index("--uncalibrated") + 1])
     path.write_text(text)
     print(f"wrote the uncalibrated subject to {path}")
 elif "--check" in sys.argv:
-    if OUT.read_text() != text:
-        sys.exit(f"{OUT} differs from what {__file__} writes; rerun it")
-    print("reference.toml is up to date")
+    for path, t in [(OUT, text)] + list(variant_texts.items()):
+        if not path.exists() or path.read_text() != t:
+            sys.exit(f"{path} differs from what {__file__} writes; rerun it")
+    print(f"reference.toml and {len(variant_texts)} variant(s) are up to date")
 else:
     OUT.write_text(text)
+    VARIANT_DIR.mkdir(exist_ok=True)
+    for path, t in variant_texts.items():
+        path.write_text(t)
+        print(f"wrote {path}")
     print(f"wrote {OUT} ({len(text)} bytes); DWT = {dwt}; thorax COM = ({thx:.1f}, {thy:.1f}) mm; body weight {bw_lb:.1f} lb")

@@ -174,6 +174,41 @@ fn apply_moves_the_spinous_tips_by_exactly_the_requested_distance() {
     assert_eq!(tips, 7);
 }
 
+/// Latissimus dorsi has attachment points of its own (thesis ch. 5: points 5, 14, 15 apart from
+/// the midline's 6 and 17): no calibration parameter moves them, and the ligament ends on none.
+#[test]
+fn no_calibration_parameter_moves_latissimus_dorsis_points() {
+    let s = subject();
+    let lower: Vec<f64> = PARAMETERS.iter().map(|p| p.lower).collect();
+    let upper: Vec<f64> = PARAMETERS.iter().map(|p| p.upper).collect();
+    let (lo, hi) = (apply(s, &lower).unwrap(), apply(s, &upper).unwrap());
+    let ld = s
+        .muscles()
+        .iter()
+        .position(|m| m.name == "latissimus_dorsi")
+        .unwrap();
+    let ligament_ends: Vec<_> = s
+        .ligament()
+        .strands
+        .iter()
+        .flat_map(|l| [l.from, l.to])
+        .collect();
+    let mut ends = 0;
+    for st in s.strands().iter().filter(|st| st.muscle.index() == ld) {
+        for id in [st.from, st.to] {
+            ends += 1;
+            assert!(!ligament_ends.contains(&id), "{}", s.point(id).name);
+            assert_eq!(
+                lo.point(id).upright,
+                hi.point(id).upright,
+                "{} moves with the calibration",
+                s.point(id).name
+            );
+        }
+    }
+    assert_eq!(ends, 12);
+}
+
 #[test]
 fn apply_refuses_values_outside_the_plausible_ranges() {
     for i in 0..PARAMETERS.len() {
