@@ -12,12 +12,15 @@
 //! - `thesis-gaps.txt`: the agreement with the thesis as data: each Table 8.1 entry (the
 //!   thesis's value, ours, the relative error, within 10% or not) and each shape that sections
 //!   8.4-8.5 describe (reproduced or not).
+//! - `variant-latissimus-measured-pcsa.txt`: Table 8.1 and figure 8.4a on the variant subject
+//!   with latissimus dorsi at its measured cross-section, and its agreement with the thesis.
 //!
 //! Re-record everything (these files and the generated parts of docs/) with
 //! `LUMBAR_RECORD=1 cargo test --workspace golden`, then review the diff.
 
 mod docs;
 mod record;
+mod variant;
 
 use std::sync::OnceLock;
 
