@@ -168,6 +168,12 @@ fn at(curve: &[(f64, f64)], deg: f64) -> f64 {
     curve.iter().find(|p| p.0 == deg).unwrap().1
 }
 
+/// Whether a curve never falls by a step worth the name from one angle to the next (a rising
+/// curve in the thesis's sense, not one that dips and recovers).
+fn never_falls(curve: &[(f64, f64)]) -> bool {
+    curve.windows(2).all(|w| !higher(w[0].1, w[1].1))
+}
+
 fn higher(b: f64, a: f64) -> bool {
     b > a + ACTIVITY_STEP_PSI
 }
@@ -210,8 +216,9 @@ pub(crate) fn claims(table: &Table, figs: &[ScenarioRun; 3]) -> Vec<Claim> {
     vec![
         Claim {
             name: "8.4a erector spinae",
-            thesis_says: "the erector spinae's activity rises from 0 to 50 deg and keeps rising after 50",
-            reproduced: higher(at(&es_a, 50.0), at(&es_a, 0.0))
+            thesis_says: "the erector spinae's activity rises from 0 to 50 deg, never falling, and keeps rising after 50",
+            reproduced: never_falls(&es_a)
+                && higher(at(&es_a, 50.0), at(&es_a, 0.0))
                 && higher(at(&es_a, 60.0), at(&es_a, 50.0))
                 && higher(at(&es_a, 70.0), at(&es_a, 60.0)),
         },
