@@ -28,7 +28,9 @@
 //!   checks, at the cost of one factorisation, whether it is still optimal.
 //! * Bad input is a [`QpError`]; infeasibility, a non-positive-definite `G` and the iteration
 //!   limit are outcomes ([`Status`], [`Outcome`]).
-//! * Problems and reports are saved and replayed as JSON or TOML: [`mod@file`].
+//! * Problems and reports are saved and replayed as JSON or TOML: [`mod@file`], behind the
+//!   default-on `serde` feature (with `default-features = false` the crate depends on faer and
+//!   thiserror only).
 //!
 //! ```
 //! use lumbar_qp::{ActiveSetSolver, ConstraintId, Problem, Settings, Status};
@@ -148,6 +150,7 @@
 pub use faer;
 
 mod error;
+#[cfg(feature = "serde")]
 pub mod file;
 mod kernels;
 mod outcome;

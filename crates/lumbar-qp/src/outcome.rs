@@ -17,7 +17,8 @@ use crate::problem::ConstraintId;
 /// `s = 1 + |c| + |b| + (1 + |G| + |A|) |x|`: `dual <= 1e-6 (1 + |l|)`,
 /// `stationarity <= 1e-6 (s + max(1, |A|) |l|)` and `complementarity <= 1e-6 s (1 + |l|)`
 /// (and `primal` within the feasibility tolerance, row by row).
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Kkt {
     /// Largest constraint violation.
     pub primal: f64,
@@ -57,7 +58,8 @@ impl MultipliersRef<'_> {
 }
 
 /// Owned multipliers by family; see [`MultipliersRef`] for the sign convention.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Multipliers {
     /// One per equality row.
     pub equalities: Vec<f64>,

@@ -8,10 +8,9 @@ use crate::error::QpError;
 ///
 /// Bounds are numbered by variable: `Lower(j)` is `x_j >= lower_j`, `Upper(j)` is
 /// `x_j <= upper_j`. In files and reports an id reads `{"inequality": 3}`.
-#[derive(
-    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum ConstraintId {
     /// Row `i` of the equality block: `a_i' x = b_i`.
     Equality(usize),

@@ -4,8 +4,9 @@ use crate::error::SettingsError;
 
 /// Settings of [`ActiveSetSolver`](crate::ActiveSetSolver). A settings file may override one
 /// field; the others keep the defaults documented here.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct Settings {
     /// Most iterations (each one step, one constraint added or one released, phase 1 and
     /// phase 2 together) before giving up with an iteration-limit outcome. Default 5000.

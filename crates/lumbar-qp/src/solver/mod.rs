@@ -33,8 +33,9 @@ use scaling::objective_scale;
 use workspace::{Factor, Iterate, Workspace};
 
 /// Which phase an iteration-limit outcome stopped in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Phase {
     /// Phase 1: looking for a feasible point (the iterate is not feasible).
     FindFeasible,
