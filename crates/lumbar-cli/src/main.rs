@@ -34,6 +34,7 @@ mod io;
 mod plot;
 mod point;
 mod reproduce;
+mod subject;
 mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -148,6 +149,11 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
+    },
+    /// Make a subject file: `subject scale` scales one to a stature and body mass.
+    Subject {
+        #[command(subcommand)]
+        what: subject::SubjectCommand,
     },
     /// Reproduce a result of the thesis's chapter 8.
     Reproduce {
@@ -276,6 +282,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out!("{}", sweep::check_scenario(&file)?);
         }
         Command::Sweep(args) => sweep::run(&args)?,
+        Command::Subject { what } => outln!("{}", subject::run(&what)?),
         Command::Check { file } => {
             let subject = io::read_subject(&file)?;
             outln!("{}: ok", file.display());

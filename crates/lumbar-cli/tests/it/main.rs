@@ -8,6 +8,7 @@ mod draw;
 mod golden_docs;
 mod invalid;
 mod model;
+mod subject;
 mod sweep;
 
 use std::path::{Path, PathBuf};
