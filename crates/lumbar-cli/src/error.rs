@@ -33,6 +33,13 @@ pub(crate) enum CliError {
         #[source]
         source: lumbar_qp::file::FileError,
     },
+    /// A scenario file is invalid (its problem names the field).
+    #[error("scenario: {}: {problem}", path.display())]
+    Scenario { path: PathBuf, problem: String },
+    /// A point of a thesis result has no solution (the library reports it as the point's
+    /// outcome; the thesis's outputs need every point).
+    #[error("{message}")]
+    Point { message: String },
     /// An argument has the wrong number of values or an invalid value.
     #[error("argument `{arg}`: {problem}")]
     Argument { arg: &'static str, problem: String },

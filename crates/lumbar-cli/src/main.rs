@@ -400,6 +400,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             } = args;
             let s = subject_or_reference(subject.as_deref())?;
             let table = lumbar_scenarios::table_8_1::run(&s, &protocol(bracket)?)?;
+            reproduce::require_solved(
+                table.rows.iter().flat_map(|r| &r.points).map(|p| &p.result),
+            )?;
             match format {
                 TableFormat::Text => out!("{}", reproduce::table_text(&table)),
                 TableFormat::Csv => out!("{}", reproduce::table_csv(&table)),
@@ -424,6 +427,12 @@ fn run(cli: Cli) -> Result<(), CliError> {
         } => {
             let s = subject_or_reference(args.subject.as_deref())?;
             let fig = lumbar_scenarios::figures::fig_8_6(&s, &protocol(args.bracket)?)?;
+            reproduce::require_solved(
+                fig.weights
+                    .iter()
+                    .flat_map(|c| &c.points)
+                    .map(|p| &p.result),
+            )?;
             match args.format {
                 TableFormat::Text => out!("{}", reproduce::fig86_text(&fig)),
                 TableFormat::Csv => out!("{}", reproduce::fig86_csv(&fig)),
@@ -467,6 +476,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             };
             let s = subject_or_reference(args.subject.as_deref())?;
             let run = lumbar_scenarios::figures::figure(&s, fig)?;
+            reproduce::require_solved(run.points.iter().map(|p| &p.result))?;
             match args.format {
                 TableFormat::Text => out!("{}", reproduce::run_text(&run)),
                 TableFormat::Csv => out!("{}", reproduce::run_csv(&run)),

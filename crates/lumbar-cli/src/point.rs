@@ -3,7 +3,9 @@
 
 use lumbar_anatomy::{Level, MuscleGroup, PerGroup, PerLevel, Subject};
 use lumbar_geom::{Angle, Pounds};
-use lumbar_scenarios::response::{PointFields, PreparedPosture, Responder, describe};
+use lumbar_scenarios::file::Reaction;
+use lumbar_scenarios::point::{LoadCase, PointSolver};
+use lumbar_scenarios::response::{PointFields, PreparedPosture, Responder};
 use lumbar_statics::Weights;
 use serde::Serialize;
 
@@ -107,54 +109,62 @@ pub(crate) fn solve(
     activity: Option<&[f64]>,
 ) -> Result<SolveReport, CliError> {
     let p = args.prepare(subject)?;
-    let system = p.prepared.system(&p.fractions, p.load)?;
-    let (status, evaluation, objective, iterations, active, multipliers) = match activity {
-        Some(k) => {
-            let k = PerGroup(exactly::<7>(
-                "--activity-psi",
-                k,
-                "one activity per group, Table 5.1 order",
-            )?);
-            if let Some(g) = MuscleGroup::ALL.into_iter().find(|&g| !k[g].is_finite()) {
-                return Err(CliError::Argument {
-                    arg: "--activity-psi",
-                    problem: format!("the activity of {g} is {}, it must be finite", k[g]),
-                });
-            }
-            let objective = system.objective_terms(&p.weights, &k);
-            (
-                "evaluated",
-                system.evaluate(&k),
-                objective,
-                0,
-                Vec::new(),
-                Vec::new(),
-            )
-        }
-        None => {
-            let r = Responder::new().solve(&system, &p.fractions, &p.weights, p.t_lim)?;
-            let active = r.active.iter().map(|&k| describe(k)).collect();
-            (
-                "optimal",
-                r.evaluation,
-                r.objective,
-                r.iterations,
-                active,
-                r.multipliers,
-            )
-        }
+    let report =
+        |status, fields, objective, iterations, active_constraints, multipliers| SolveReport {
+            status,
+            flexion_deg: args.flexion_deg,
+            alpha0_deg: args.alpha0_deg,
+            load_lb: args.load_lb,
+            fields,
+            objective,
+            iterations,
+            active_constraints,
+            multipliers,
+        };
+    let Some(k) = activity else {
+        let case = LoadCase {
+            load: p.load,
+            flexion: Angle::from_degrees(args.flexion_deg),
+            alpha0: Angle::from_degrees(args.alpha0_deg),
+            weights: p.weights,
+            t_lim: p.t_lim,
+            reaction: Reaction::Fractions(p.fractions.0),
+        };
+        let point = PointSolver::default().solve(&p.prepared, &case);
+        let Some(v) = point.values() else {
+            return Err(CliError::Point {
+                message: point.outcome.error().unwrap_or_default().to_owned(),
+            });
+        };
+        return Ok(report(
+            "optimal",
+            v.fields.clone(),
+            v.objective,
+            v.iterations,
+            v.active_constraints(),
+            v.multipliers.clone(),
+        ));
     };
-    Ok(SolveReport {
-        status,
-        flexion_deg: args.flexion_deg,
-        alpha0_deg: args.alpha0_deg,
-        load_lb: args.load_lb,
-        fields: PointFields::new(&p.fractions, &evaluation),
-        objective,
-        iterations,
-        active_constraints: active,
-        multipliers,
-    })
+    let k = PerGroup(exactly::<7>(
+        "--activity-psi",
+        k,
+        "one activity per group, Table 5.1 order",
+    )?);
+    if let Some(g) = MuscleGroup::ALL.into_iter().find(|&g| !k[g].is_finite()) {
+        return Err(CliError::Argument {
+            arg: "--activity-psi",
+            problem: format!("the activity of {g} is {}, it must be finite", k[g]),
+        });
+    }
+    let system = p.prepared.system(&p.fractions, p.load)?;
+    Ok(report(
+        "evaluated",
+        PointFields::new(&p.fractions, &system.evaluate(&k)),
+        system.objective_terms(&p.weights, &k),
+        0,
+        Vec::new(),
+        Vec::new(),
+    ))
 }
 
 impl std::fmt::Display for SolveReport {

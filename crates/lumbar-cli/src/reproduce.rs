@@ -3,11 +3,25 @@
 use std::fmt::Write as _;
 
 use lumbar_scenarios::figures::Fig86;
+use lumbar_scenarios::point::{PointResult, PointValues};
 use lumbar_scenarios::response::PointFields;
 use lumbar_scenarios::scenario::ScenarioRun;
 use lumbar_scenarios::table_8_1::{RowResults, Table};
 
+use crate::error::CliError;
 use crate::plot::{Chart, Curve};
+
+/// The thesis's outputs need every point: the first point without a solution is the error.
+pub(crate) fn require_solved<'a>(
+    points: impl IntoIterator<Item = &'a PointResult>,
+) -> Result<(), CliError> {
+    match points.into_iter().find_map(|p| p.outcome.error()) {
+        Some(message) => Err(CliError::Point {
+            message: message.to_owned(),
+        }),
+        None => Ok(()),
+    }
+}
 
 fn rel(ours: f64, thesis: f64) -> f64 {
     (ours - thesis) / thesis.abs()
@@ -30,8 +44,13 @@ pub(crate) fn table_text(t: &Table) -> String {
             format!("{o:>7.prec$} {th:>7.prec$} {:>+6.1}%", 100.0 * rel(o, th))
         };
         let (o, th): (&RowResults, &RowResults) = (&r.results, &r.thesis);
-        let eq = r.points.iter().filter(|p| p.equalised).count();
-        let out = r.points.iter().filter(|p| !p.within_thesis_range).count();
+        let eq = r.points.iter().filter(|p| p.result.equalised()).count();
+        let out = r
+            .points
+            .iter()
+            .filter_map(|p| p.result.values())
+            .filter(|v| !v.within_thesis_range)
+            .count();
         let _ = writeln!(
             s,
             "{:>6} {:>6} {:>6} {:>6} {:>6} | {} | {} | {} | {} | {eq}/{}{}",
@@ -59,7 +78,7 @@ pub(crate) fn table_text(t: &Table) -> String {
             let angles: Vec<String> = r
                 .points
                 .iter()
-                .filter(|p| !p.equalised)
+                .filter(|p| !p.result.equalised())
                 .map(|p| format!("{} deg", p.flexion_deg))
                 .collect();
             (!angles.is_empty()).then(|| format!("{} lb at {}", r.weight_lb, angles.join(", ")))
@@ -123,6 +142,11 @@ pub(crate) fn fields_arrays(f: &PointFields) -> [&[f64]; 9] {
     ]
 }
 
+/// The spread's cell: its shortest round-trip digits, empty where C1 <= 0.
+fn spread_cell(v: &PointValues) -> String {
+    v.spread.map_or(String::new(), |x| x.to_string())
+}
+
 fn fields_cells(f: &PointFields) -> Vec<String> {
     fields_arrays(f)
         .iter()
@@ -131,19 +155,19 @@ fn fields_cells(f: &PointFields) -> Vec<String> {
 }
 
 /// A CSV with the `leading` columns, then a point's fields, its objective and its QP solves;
-/// `rows` gives each point's leading cells and the rest.
+/// `rows` gives each point's leading cells, its values and its QP solves.
 fn points_csv<'a>(
     leading: &[&str],
-    rows: impl Iterator<Item = (Vec<String>, &'a PointFields, f64, usize)>,
+    rows: impl Iterator<Item = (Vec<String>, &'a PointValues, usize)>,
 ) -> String {
     let mut header: Vec<String> = leading.iter().map(|c| (*c).to_owned()).collect();
     header.extend(fields_header());
     header.push("objective".into());
     header.push("qp_solves".into());
     let mut s = header.join(",") + "\n";
-    for (mut cells, fields, objective, qp_solves) in rows {
-        cells.extend(fields_cells(fields));
-        cells.push(objective.to_string());
+    for (mut cells, v, qp_solves) in rows {
+        cells.extend(fields_cells(&v.fields));
+        cells.push(v.objective.to_string());
         cells.push(qp_solves.to_string());
         let _ = writeln!(s, "{}", cells.join(","));
     }
@@ -163,16 +187,17 @@ pub(crate) fn table_csv(t: &Table) -> String {
     points_csv(
         &leading,
         t.rows.iter().flat_map(|r| {
-            r.points.iter().map(move |p| {
+            r.points.iter().filter_map(move |p| {
+                let v = p.result.values()?;
                 let cells = vec![
                     r.weight_lb.to_string(),
                     r.alpha0_deg.to_string(),
                     p.flexion_deg.to_string(),
-                    p.equalised.to_string(),
-                    p.within_thesis_range.to_string(),
-                    p.spread.to_string(),
+                    p.result.equalised().to_string(),
+                    v.within_thesis_range.to_string(),
+                    spread_cell(v),
                 ];
-                (cells, &p.fields, p.objective, p.qp_solves)
+                Some((cells, v, p.result.qp_solves))
             })
         }),
     )
@@ -197,7 +222,8 @@ pub(crate) fn run_csv(run: &ScenarioRun) -> String {
     ];
     points_csv(
         &leading,
-        run.points.iter().map(|p| {
+        run.points.iter().filter_map(|p| {
+            let v = p.result.values()?;
             let mut cells = vec![
                 format!("\"{}\"", p.case.replace('"', "'")),
                 p.load_lb.to_string(),
@@ -206,10 +232,10 @@ pub(crate) fn run_csv(run: &ScenarioRun) -> String {
             ];
             cells.extend(p.weights.iter().map(|w| w.to_string()));
             cells.push(p.t_lim_lb.map(|t| t.to_string()).unwrap_or_default());
-            cells.push(p.equalised.to_string());
-            cells.push(p.within_thesis_range.to_string());
-            cells.push(p.spread.to_string());
-            (cells, &p.fields, p.objective, p.qp_solves)
+            cells.push(p.result.equalised().to_string());
+            cells.push(v.within_thesis_range.to_string());
+            cells.push(spread_cell(v));
+            Some((cells, v, p.result.qp_solves))
         }),
     )
 }
@@ -240,7 +266,10 @@ pub(crate) fn run_text(run: &ScenarioRun) -> String {
         "RM5 inlb"
     );
     for p in &run.points {
-        let k = &p.fields.activity_psi;
+        let Some(v) = p.result.values() else {
+            continue;
+        };
+        let k = &v.fields.activity_psi;
         let _ = writeln!(
             s,
             "{:>6} {:<16} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>7.2} {:>8.1} {:>8.1} {:>9.1} {:>9.1}",
@@ -253,10 +282,10 @@ pub(crate) fn run_text(run: &ScenarioRun) -> String {
             k[4],
             k[5],
             k[6],
-            p.fields.compression_lb[4],
-            p.fields.net_ligament_tension_lb[4],
-            p.fields.ligament_moment_inlb[4],
-            p.fields.muscle_moment_inlb[4]
+            v.fields.compression_lb[4],
+            v.fields.net_ligament_tension_lb[4],
+            v.fields.ligament_moment_inlb[4],
+            v.fields.muscle_moment_inlb[4]
         );
     }
     s
@@ -279,12 +308,12 @@ pub(crate) fn fig86_text(f: &Fig86) -> String {
     for c in &f.weights {
         let _ = write!(s, "{:>8}", c.weight_lb);
         for p in &c.points {
-            let mark = if p.equalised { "" } else { "*" };
-            let _ = write!(
-                s,
-                " {:>7}",
-                format!("{:+.3}{mark}", p.fields.reaction_fraction[0])
-            );
+            let mark = if p.result.equalised() { "" } else { "*" };
+            let fraction = p
+                .result
+                .values()
+                .map_or(f64::NAN, |v| v.fields.reaction_fraction[0]);
+            let _ = write!(s, " {:>7}", format!("{fraction:+.3}{mark}"));
         }
         let _ = writeln!(s);
     }
@@ -299,16 +328,19 @@ pub(crate) fn fig86_csv(f: &Fig86) -> String {
     );
     for c in &f.weights {
         for p in &c.points {
+            let Some(v) = p.result.values() else {
+                continue;
+            };
             let _ = writeln!(
                 s,
                 "{},{},{},{},{},{},{}",
                 c.weight_lb,
                 c.alpha0_deg,
                 p.flexion_deg,
-                p.equalised,
-                p.within_thesis_range,
-                p.fields.reaction_fraction[0],
-                p.spread
+                p.result.equalised(),
+                v.within_thesis_range,
+                v.fields.reaction_fraction[0],
+                spread_cell(v)
             );
         }
     }
@@ -389,7 +421,12 @@ pub(crate) fn run_plot(run: &ScenarioRun, title: &str) -> Result<String, String>
         "rectus abdominis",
         "obliques",
     ];
-    let recruited = |g: usize| run.points.iter().any(|p| p.fields.activity_psi[g] > 0.5);
+    let valued = || {
+        run.points
+            .iter()
+            .filter_map(|p| Some((p.flexion_deg, p.result.values()?)))
+    };
+    let recruited = |g: usize| valued().any(|(_, v)| v.fields.activity_psi[g] > 0.5);
     Chart {
         title: title.to_owned(),
         x_label: "flexion angle (deg)".into(),
@@ -398,10 +435,8 @@ pub(crate) fn run_plot(run: &ScenarioRun, title: &str) -> Result<String, String>
             .filter(|&g| g < 2 || recruited(g))
             .map(|g| Curve {
                 label: NAMES[g].into(),
-                points: run
-                    .points
-                    .iter()
-                    .map(|p| (p.flexion_deg, p.fields.activity_psi[g]))
+                points: valued()
+                    .map(|(deg, v)| (deg, v.fields.activity_psi[g]))
                     .collect(),
                 markers_only: false,
             })
@@ -424,7 +459,12 @@ pub(crate) fn fig86_plot(f: &Fig86) -> Result<String, String> {
                 points: c
                     .points
                     .iter()
-                    .map(|p| (p.flexion_deg, p.fields.reaction_fraction[0]))
+                    .filter_map(|p| {
+                        Some((
+                            p.flexion_deg,
+                            p.result.values()?.fields.reaction_fraction[0],
+                        ))
+                    })
                     .collect(),
                 markers_only: false,
             })

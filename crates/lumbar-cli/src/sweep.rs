@@ -10,10 +10,11 @@ use std::time::Instant;
 use lumbar_anatomy::Subject;
 use lumbar_geom::Pounds;
 use lumbar_scenarios::equalise::Equalisation;
+use lumbar_scenarios::point::PointStatus;
 use lumbar_scenarios::response::{PointFields, describe};
 use lumbar_scenarios::scenario::{Reaction, Scenario};
 use lumbar_scenarios::sweep::{
-    Alpha0, Axis, Input, Start, Status, SweepError, SweepPoint, SweepRun, SweepSpec,
+    Alpha0, Axis, Input, Start, SweepError, SweepPoint, SweepRun, SweepSpec,
 };
 use lumbar_statics::Weights;
 use rayon::prelude::*;
@@ -121,19 +122,16 @@ fn axis(arg: &'static str, text: &str) -> Result<Axis, CliError> {
 
 /// The argument (or scenario field) an input error is about.
 fn input_name(input: Input, from_scenario: bool) -> &'static str {
-    match (input, from_scenario) {
-        (Input::Loads, false) => "--loads-lb",
-        (Input::Angles, false) => "--angles-deg",
-        (Input::Alpha0, false) => "--alpha0-deg",
-        (Input::Weights, false) => "--weights",
-        (Input::TLim, false) => "--t-lim-lb",
-        (Input::Reaction, false) => "--reaction",
-        (Input::Loads, true) => "sweep.loads_lb",
-        (Input::Angles, true) => "sweep.angles_deg",
-        (Input::Alpha0, true) => "alpha0_deg",
-        (Input::Weights, true) => "weights",
-        (Input::TLim, true) => "t_lim_lb",
-        (Input::Reaction, true) => "reaction",
+    if from_scenario {
+        return input.scenario_field();
+    }
+    match input {
+        Input::Loads => "--loads-lb",
+        Input::Angles => "--angles-deg",
+        Input::Alpha0 => "--alpha0-deg",
+        Input::Weights => "--weights",
+        Input::TLim => "--t-lim-lb",
+        Input::Reaction => "--reaction",
         _ => "sweep",
     }
 }
@@ -156,22 +154,24 @@ fn sweep_error(e: SweepError, scenario: Option<&Path>) -> CliError {
     }
 }
 
-fn scenario_error(path: &Path, problem: String) -> CliError {
-    // A ScenarioError's message reads "scenario: PATH: problem".
-    CliError::Model(lumbar_scenarios::ScenarioError::Scenario(format!(
-        "{}: {problem}",
-        path.display()
-    )))
+/// A scenario file's problem: `scenario: PATH: what`, the file's own errors without the
+/// library's `scenario: ` prefix.
+fn scenario_error(path: &Path, e: &lumbar_scenarios::ScenarioError) -> CliError {
+    let problem = match e {
+        lumbar_scenarios::ScenarioError::File(f) => f.to_string(),
+        other => other.to_string(),
+    };
+    CliError::Scenario {
+        path: path.to_owned(),
+        problem,
+    }
 }
 
 /// A scenario file and its subject (relative to the file; the built-in reference subject if
 /// it names none).
 pub(crate) fn read_scenario(path: &Path) -> Result<(Scenario, Subject, String), CliError> {
     let text = io::read_text(path)?;
-    let scenario = Scenario::from_toml_str(&text).map_err(|e| match e {
-        lumbar_scenarios::ScenarioError::Scenario(m) => scenario_error(path, m),
-        other => scenario_error(path, other.to_string()),
-    })?;
+    let scenario = Scenario::from_toml_str(&text).map_err(|e| scenario_error(path, &e))?;
     let (subject, name) = match &scenario.subject {
         Some(rel) => {
             let p = path.parent().unwrap_or(Path::new(".")).join(rel);
@@ -390,7 +390,7 @@ struct Header<'a> {
     t_lim_lb: Option<f64>,
     reaction: &'a Reaction,
     start: Start,
-    counts: std::collections::BTreeMap<Status, usize>,
+    counts: std::collections::BTreeMap<PointStatus, usize>,
     qp_solves: usize,
 }
 
@@ -423,7 +423,7 @@ struct JsonPoint<'a> {
     load_lb: f64,
     flexion_deg: f64,
     alpha0_deg: f64,
-    status: Status,
+    status: PointStatus,
     error: Option<&'a str>,
     within_thesis_range: Option<bool>,
     spread: Option<f64>,
@@ -443,14 +443,14 @@ struct JsonPoint<'a> {
 }
 
 fn json_point(p: &SweepPoint) -> JsonPoint<'_> {
-    let v = p.outcome.values();
+    let v = p.result.outcome.values();
     let f = v.map(|v| &v.fields);
     JsonPoint {
         load_lb: p.load_lb,
         flexion_deg: p.flexion_deg,
         alpha0_deg: p.alpha0_deg,
-        status: p.outcome.status(),
-        error: p.outcome.error(),
+        status: p.result.outcome.status(),
+        error: p.result.outcome.error(),
         within_thesis_range: v.map(|v| v.within_thesis_range),
         spread: v.and_then(|v| v.spread),
         reaction_fraction: f.map(|f| f.reaction_fraction),
@@ -464,8 +464,8 @@ fn json_point(p: &SweepPoint) -> JsonPoint<'_> {
         external_moment_inlb: f.map(|f| f.external_moment_inlb),
         objective: v.map(|v| v.objective),
         active_constraints: v.map(|v| v.active.iter().map(|&k| describe(k)).collect()),
-        qp_solves: p.qp_solves,
-        from_neighbour: p.from_neighbour,
+        qp_solves: p.result.qp_solves,
+        from_neighbour: p.result.from_neighbour,
     }
 }
 
@@ -532,12 +532,12 @@ fn csv_point(s: &mut Vec<u8>, p: &SweepPoint) {
         number(s, x);
         s.push(b',');
     }
-    s.extend_from_slice(p.outcome.status().name().as_bytes());
+    s.extend_from_slice(p.result.outcome.status().name().as_bytes());
     s.push(b',');
-    if let Some(e) = p.outcome.error() {
+    if let Some(e) = p.result.outcome.error() {
         s.extend_from_slice(csv_quote(e).as_bytes());
     }
-    match p.outcome.values() {
+    match p.result.outcome.values() {
         Some(v) => {
             let _ = write!(s, ",{},", v.within_thesis_range);
             if let Some(x) = v.spread {
@@ -557,7 +557,7 @@ fn csv_point(s: &mut Vec<u8>, p: &SweepPoint) {
         // within_thesis_range, spread, 47 fields, objective, active_constraints: empty.
         None => s.extend_from_slice(",".repeat(2 + 47 + 2).as_bytes()),
     }
-    let _ = writeln!(s, ",{},{}", p.qp_solves, p.from_neighbour);
+    let _ = writeln!(s, ",{},{}", p.result.qp_solves, p.result.from_neighbour);
 }
 
 fn csv_rows(run: &SweepRun) -> Vec<Vec<u8>> {
@@ -603,7 +603,7 @@ fn plots(run: &SweepRun) -> Result<Vec<(&'static str, String)>, String> {
     let grid = |f: &dyn Fn(&PointFields) -> f64| -> Vec<Option<f64>> {
         run.points
             .iter()
-            .map(|p| p.outcome.values().map(|v| f(&v.fields)))
+            .map(|p| p.result.outcome.values().map(|v| f(&v.fields)))
             .collect()
     };
     let compression = grid(&|f| f.compression_lb[4]);
@@ -624,7 +624,7 @@ fn plots(run: &SweepRun) -> Result<Vec<(&'static str, String)>, String> {
         marked: run
             .points
             .iter()
-            .map(|p| p.outcome.status() == Status::NotEqualised)
+            .map(|p| p.result.outcome.status() == PointStatus::NotEqualised)
             .collect(),
         marked_label: "not equalised (the scan point closest to the spread)".into(),
         contour_values: compression.clone(),
@@ -653,11 +653,13 @@ fn plots(run: &SweepRun) -> Result<Vec<(&'static str, String)>, String> {
     ])
 }
 
-/// The scenario branch of `lumbar check`: the file parses, its subject loads and validates,
-/// every case's inputs and the `[sweep]` grid are valid. Returns the summary to print.
+/// The scenario branch of `lumbar check`: the file parses, its subject loads, and the
+/// library's [`Scenario::validate`] accepts it. Returns the summary to print.
 pub(crate) fn check_scenario(path: &Path) -> Result<String, CliError> {
     let (scenario, subject, subject_name) = read_scenario(path)?;
-    let bad = |problem: String| scenario_error(path, problem);
+    scenario
+        .validate(&subject)
+        .map_err(|e| scenario_error(path, &e))?;
     let mut s = String::new();
     let _ = writeln!(s, "{}: ok", path.display());
     let _ = writeln!(
@@ -669,70 +671,22 @@ pub(crate) fn check_scenario(path: &Path) -> Result<String, CliError> {
         Reaction::Fractions(f) => format!("fixed centers of reaction {f:?}"),
         Reaction::Equalise(_) => "equalised (Table 8.1 protocol)".to_owned(),
     };
-    for (i, c) in scenario.case.iter().enumerate() {
-        let load = c.load_lb.unwrap_or(scenario.load_lb);
-        let alpha0 = c.alpha0_deg.unwrap_or(scenario.alpha0_deg);
-        let weights = c.weights.unwrap_or(scenario.weights);
-        let t_lim = if c.no_t_lim {
-            None
-        } else {
-            c.t_lim_lb.or(scenario.t_lim_lb)
-        };
-        let r = c
-            .reaction
-            .clone()
-            .unwrap_or_else(|| scenario.reaction.clone());
-        // The case as a one-load sweep over its angles validates the same way a sweep does.
-        let name = |input: Input| input_name(input, true);
-        let where_ =
-            |input: Input, problem: String| bad(format!("case[{i}] `{}`: {problem}", name(input)));
-        Weights::new(weights).map_err(|e| where_(Input::Weights, e.to_string()))?;
-        let lo = c.flexion_deg.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = c
-            .flexion_deg
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        for deg in [lo, hi] {
-            let spec = SweepSpec {
-                loads_lb: Axis::new(load, load, 1.0)
-                    .map_err(|e| where_(Input::Loads, e.to_string()))?,
-                angles_deg: Axis::new(deg, deg, 1.0)
-                    .map_err(|e| where_(Input::Angles, e.to_string()))?,
-                alpha0: Alpha0::FixedDeg(alpha0),
-                weights: Weights::new(weights)
-                    .map_err(|e| where_(Input::Weights, e.to_string()))?,
-                t_lim: t_lim.map(Pounds),
-                reaction: r.clone(),
-                start: Start::Neighbour,
-            };
-            spec.validate(&subject).map_err(|e| match e {
-                SweepError::Input { input, problem } => where_(input, problem),
-                other => bad(other.to_string()),
-            })?;
-        }
+    for (i, c) in scenario.cases().iter().enumerate() {
+        let (lo, hi) = c.angle_range_deg();
         let _ = writeln!(
             s,
-            "  case {i} `{}`: {} angles {lo}-{hi} deg, load {load} lb, ALPHA_0 {alpha0} deg, {}{}",
+            "  case {i} `{}`: {} angles {lo}-{hi} deg, load {} lb, ALPHA_0 {} deg, {}{}",
             c.label,
             c.flexion_deg.len(),
-            reaction(&r),
-            t_lim.map_or(String::new(), |t| format!(", T_LIM {t} lb"))
+            c.load_lb,
+            c.alpha0_deg,
+            reaction(&c.reaction),
+            c.t_lim_lb
+                .map_or(String::new(), |t| format!(", T_LIM {t} lb"))
         );
     }
     if scenario.sweep.is_some() {
-        let spec = SweepSpec::from_scenario(&scenario).map_err(|e| match e {
-            SweepError::Input { input, problem } => {
-                bad(format!("`{}`: {problem}", input_name(input, true)))
-            }
-            other => bad(other.to_string()),
-        })?;
-        spec.validate(&subject).map_err(|e| match e {
-            SweepError::Input { input, problem } => {
-                bad(format!("`{}`: {problem}", input_name(input, true)))
-            }
-            other => bad(other.to_string()),
-        })?;
+        let spec = SweepSpec::from_scenario(&scenario).map_err(|e| sweep_error(e, Some(path)))?;
         let alpha0 = match &spec.alpha0 {
             Alpha0::FixedDeg(a) => format!("ALPHA_0 {a} deg"),
             Alpha0::InterpolatedDeg(_) => "ALPHA_0 from Table 8.1".to_owned(),

@@ -11,7 +11,7 @@ fn main() {
         let run = figure(&subject, fig).unwrap();
         println!("{}", fig.name());
         for p in &run.points {
-            let k = p.fields.activity_psi;
+            let k = p.values().unwrap().fields.activity_psi;
             println!(
                 "  {:>4} ES {:>7.2} MF {:>6.2} LD {:>6.2} QL {:>5.2} PS {:>5.2} RA {:>6.2} OB {:>5.2} T5 {:>7.1} LM5 {:>7.0} RM5 {:>7.0}",
                 p.flexion_deg,
@@ -22,9 +22,9 @@ fn main() {
                 k[4],
                 k[5],
                 k[6],
-                p.fields.net_ligament_tension_lb[4],
-                p.fields.ligament_moment_inlb[4],
-                p.fields.muscle_moment_inlb[4]
+                p.values().unwrap().fields.net_ligament_tension_lb[4],
+                p.values().unwrap().fields.ligament_moment_inlb[4],
+                p.values().unwrap().fields.muscle_moment_inlb[4]
             );
         }
     }

@@ -53,11 +53,15 @@ fn main() {
                     "{:>4} lb {:>3} eq {:<5} f1 {:+.2} K {:?} LM5 {:.0} RM5 {:.0}",
                     r.weight_lb,
                     p.flexion_deg,
-                    p.equalised,
-                    p.fields.reaction_fraction[0],
-                    p.fields.activity_psi.map(|k| (k * 10.0).round() / 10.0),
-                    p.fields.ligament_moment_inlb[4],
-                    p.fields.muscle_moment_inlb[4]
+                    p.equalised(),
+                    p.values().unwrap().fields.reaction_fraction[0],
+                    p.values()
+                        .unwrap()
+                        .fields
+                        .activity_psi
+                        .map(|k| (k * 10.0).round() / 10.0),
+                    p.values().unwrap().fields.ligament_moment_inlb[4],
+                    p.values().unwrap().fields.muscle_moment_inlb[4]
                 );
             }
         }

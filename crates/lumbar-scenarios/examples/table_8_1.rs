@@ -28,14 +28,18 @@ fn main() {
             println!(
                 "    {:>4} eq {} f1 {:+.3} spread {:.4} K {:?} C {:?} LM5 {:.0} RM5 {:.0} solves {}",
                 p.flexion_deg,
-                p.equalised,
-                p.fields.reaction_fraction[0],
-                p.spread,
-                p.fields.activity_psi.map(|k| (k * 10.0).round() / 10.0),
-                p.fields.compression_lb.map(|c| c.round()),
-                p.fields.ligament_moment_inlb[4],
-                p.fields.muscle_moment_inlb[4],
-                p.qp_solves
+                p.equalised(),
+                p.values().unwrap().fields.reaction_fraction[0],
+                p.values().unwrap().spread.unwrap(),
+                p.values()
+                    .unwrap()
+                    .fields
+                    .activity_psi
+                    .map(|k| (k * 10.0).round() / 10.0),
+                p.values().unwrap().fields.compression_lb.map(|c| c.round()),
+                p.values().unwrap().fields.ligament_moment_inlb[4],
+                p.values().unwrap().fields.muscle_moment_inlb[4],
+                p.result.qp_solves
             );
         }
     }

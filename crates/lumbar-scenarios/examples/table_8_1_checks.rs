@@ -73,7 +73,9 @@ fn main() {
                     .unwrap()
             };
             let act = |p: &lumbar_scenarios::table_8_1::TablePoint| {
-                p.fields
+                p.values()
+                    .unwrap()
+                    .fields
                     .activity_psi
                     .iter()
                     .copied()
@@ -82,45 +84,53 @@ fn main() {
             let top = r
                 .points
                 .iter()
-                .filter(|p| p.equalised)
+                .filter(|p| p.equalised())
                 .max_by(|a, b| act(a).total_cmp(&act(b)))
                 .unwrap();
             let erect = &r.points[0];
             println!(
                 "{:>4} lb erect: equalised {}, spread {:.3}, L1 fraction {:+.2}, K {:?}",
                 r.weight_lb,
-                erect.equalised,
-                erect.spread,
-                erect.fields.reaction_fraction[0],
-                erect.fields.activity_psi.map(|k| (k * 10.0).round() / 10.0)
+                erect.equalised(),
+                erect.values().unwrap().spread.unwrap(),
+                erect.values().unwrap().fields.reaction_fraction[0],
+                erect
+                    .values()
+                    .unwrap()
+                    .fields
+                    .activity_psi
+                    .map(|k| (k * 10.0).round() / 10.0)
             );
             let g = (0..7)
-                .max_by(|&i, &j| top.fields.activity_psi[i].total_cmp(&top.fields.activity_psi[j]))
+                .max_by(|&i, &j| {
+                    top.values().unwrap().fields.activity_psi[i]
+                        .total_cmp(&top.values().unwrap().fields.activity_psi[j])
+                })
                 .unwrap();
             let eq = equalised_results(r);
             println!(
                 "{:>4} lb: max C5 at {} deg, L5 at {}, M5 at {}, Act at {} ({}); M5/Act {:.1} in-lb/psi (thesis {:.1}); not equalised at {:?} deg; |f1| > 0.4 at {:?} deg",
                 r.weight_lb,
-                argmax(&|p| p.fields.compression_lb[4]),
-                argmax(&|p| -p.fields.ligament_moment_inlb[4]),
-                argmax(&|p| -p.fields.muscle_moment_inlb[4]),
+                argmax(&|p| p.values().unwrap().fields.compression_lb[4]),
+                argmax(&|p| -p.values().unwrap().fields.ligament_moment_inlb[4]),
+                argmax(&|p| -p.values().unwrap().fields.muscle_moment_inlb[4]),
                 top.flexion_deg,
                 MuscleGroup::ALL[g],
                 eq.m5_inlb / eq.max_activity_psi,
                 r.thesis.m5_inlb / r.thesis.max_activity_psi,
                 r.points
                     .iter()
-                    .filter(|p| !p.equalised)
+                    .filter(|p| !p.equalised())
                     .map(|p| p.flexion_deg)
                     .collect::<Vec<_>>(),
                 r.points
                     .iter()
-                    .filter(|p| p.fields.reaction_fraction[0].abs() > 0.4)
+                    .filter(|p| p.values().unwrap().fields.reaction_fraction[0].abs() > 0.4)
                     .map(|p| p.flexion_deg)
                     .collect::<Vec<_>>(),
             );
             for p in &r.points {
-                for (i, &k) in p.fields.activity_psi.iter().enumerate() {
+                for (i, &k) in p.values().unwrap().fields.activity_psi.iter().enumerate() {
                     if k > 0.05 {
                         active[i] += 1;
                     }
@@ -140,7 +150,7 @@ fn main() {
         }
     }
     // Roots of g(x) = C5/C1 - 1.2 over the whole +/-1.5 bracket, 61 scan points, every point.
-    let (rows, p4, p5) = thesis_rows();
+    let lumbar_scenarios::table_8_1::ThesisTable81 { rows, p4, p5 } = thesis_rows();
     let mut counts = std::collections::BTreeMap::new();
     let mut responder = Responder::new();
     for r in &rows {

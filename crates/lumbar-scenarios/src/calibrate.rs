@@ -37,7 +37,7 @@ use serde::Serialize;
 
 use crate::equalise::Equalisation;
 use crate::error::ScenarioError;
-use crate::response::Responder;
+use crate::point::{PointSolver, Start};
 use crate::table_8_1::{RowResults, TableRow, ThesisRow, equalised_maxima, run_row, thesis_rows};
 
 const MM_PER_IN: f64 = 25.4;
@@ -551,9 +551,21 @@ pub fn row_residual(
     p4: f64,
     p5: f64,
     protocol: &Equalisation,
-    responder: &mut Responder,
+    solver: &mut PointSolver,
 ) -> Result<RowResidual, ScenarioError> {
-    let r = run_row(subject, row, p4, p5, protocol, responder)?;
+    let r = run_row(subject, row, p4, p5, protocol, solver)?;
+    // A residual needs every point: a row with a point that has no solution has none.
+    if let Some((p, error)) = r
+        .points
+        .iter()
+        .find_map(|p| Some((p, p.result.outcome.error()?)))
+    {
+        return Err(ScenarioError::Unsolved {
+            weight_lb: row.weight_lb,
+            flexion_deg: p.flexion_deg,
+            error: error.to_owned(),
+        });
+    }
     let ours = equalised_results(&r);
     let rel = |a: f64, b: f64| a / b - 1.0;
     Ok(RowResidual {
@@ -565,14 +577,15 @@ pub fn row_residual(
             rel(ours.m5_inlb, r.thesis.m5_inlb),
             rel(ours.max_activity_psi, r.thesis.max_activity_psi),
         ],
-        equalised_points: r.points.iter().filter(|p| p.equalised).count(),
+        equalised_points: r.points.iter().filter(|p| p.result.equalised()).count(),
         ours,
         thesis: r.thesis,
         all_equalised: r.all_equalised,
         max_abs_l1_fraction: r
             .points
             .iter()
-            .map(|p| p.fields.reaction_fraction[0].abs())
+            .filter_map(|p| p.result.values())
+            .map(|v| v.fields.reaction_fraction[0].abs())
             .fold(0.0, f64::max),
     })
 }
@@ -582,10 +595,12 @@ pub fn residuals(
     subject: &Subject,
     protocol: &Equalisation,
 ) -> Result<Vec<RowResidual>, ScenarioError> {
-    let (rows, p4, p5) = thesis_rows();
-    let mut responder = Responder::new();
-    rows.iter()
-        .map(|r| row_residual(subject, r, p4, p5, protocol, &mut responder))
+    let thesis = thesis_rows();
+    let mut solver = PointSolver::new(Start::FullProtocol);
+    thesis
+        .rows
+        .iter()
+        .map(|r| row_residual(subject, r, thesis.p4, thesis.p5, protocol, &mut solver))
         .collect()
 }
 
@@ -607,14 +622,14 @@ fn objective(
     p4: f64,
     p5: f64,
     protocol: &Equalisation,
-    responder: &mut Responder,
+    solver: &mut PointSolver,
 ) -> f64 {
     let Ok(subject) = apply_set(base, specs, values, false) else {
         return f64::INFINITY;
     };
     let mut sum = 0.0;
     for row in rows {
-        match row_residual(&subject, row, p4, p5, protocol, responder) {
+        match row_residual(&subject, row, p4, p5, protocol, solver) {
             Ok(r) => {
                 sum += r.relative_error.iter().map(|e| e * e).sum::<f64>();
                 if !r.all_equalised {
@@ -749,8 +764,10 @@ pub fn calibrate_set(
     specs: &[ParameterSpec],
     options: &CalibrationOptions,
 ) -> Result<CalibrationReport, ScenarioError> {
-    let (all_rows, p4, p5) = thesis_rows();
-    let rows: Vec<ThesisRow> = all_rows
+    let thesis = thesis_rows();
+    let (p4, p5) = (thesis.p4, thesis.p5);
+    let rows: Vec<ThesisRow> = thesis
+        .rows
         .iter()
         .copied()
         .filter(|r| is_calibration_row(r.weight_lb))
@@ -763,7 +780,7 @@ pub fn calibrate_set(
         )));
     }
     let bounds = search_box(specs, options.range_scale);
-    let mut responder = Responder::new();
+    let mut solver = PointSolver::new(Start::FullProtocol);
     let mut f = |u: &[f64]| {
         objective(
             base,
@@ -773,7 +790,7 @@ pub fn calibrate_set(
             p4,
             p5,
             &protocol,
-            &mut responder,
+            &mut solver,
         )
     };
     let start: Vec<f64> = match &options.start {

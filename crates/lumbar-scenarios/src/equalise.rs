@@ -21,7 +21,8 @@ use lumbar_anatomy::{Level, PerLevel};
 use lumbar_geom::Pounds;
 use lumbar_statics::Weights;
 
-use crate::error::ScenarioError;
+use crate::error::{ProtocolError, ScenarioError};
+use crate::point::spread;
 use crate::response::{PreparedPosture, Responder, Response};
 
 /// The protocol's numbers (section 8.5 and the search bracket).
@@ -47,41 +48,44 @@ pub struct Equalisation {
 /// milliseconds a point).
 pub const MAX_SCAN_POINTS: usize = 1000;
 
+/// The Illinois iteration stops at |g| <= tolerance x this: well inside the acceptance test
+/// (|g| <= tolerance), so that an accepted root does not sit on the tolerance's edge.
+pub const ROOT_STOP_FRACTION: f64 = 1e-3;
+
 impl Equalisation {
-    /// What is wrong with the protocol's numbers, in words naming the field and its value: the
-    /// tolerance, bracket and thesis range must be finite and > 0, the spread and the L5/S1
-    /// fraction finite, and the scan 2 to [`MAX_SCAN_POINTS`] points. `None` if nothing is.
-    pub fn problem(&self) -> Option<String> {
-        for (name, v) in [
+    /// Checks the protocol's numbers: the tolerance, bracket and thesis range must be finite
+    /// and > 0, the spread and the L5/S1 fraction finite, and the scan 2 to
+    /// [`MAX_SCAN_POINTS`] points.
+    ///
+    /// # Errors
+    /// [`ProtocolError`] naming the field and its value.
+    pub fn validate(&self) -> Result<(), ProtocolError> {
+        for (field, value) in [
             ("tolerance", self.tolerance),
             ("bracket", self.bracket),
             ("thesis_range", self.thesis_range),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Some(format!("equalise.{name} is {v}; it must be a number > 0"));
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ProtocolError::NotPositive { field, value });
             }
         }
-        for (name, v) in [("spread", self.spread), ("l5_fraction", self.l5_fraction)] {
-            if !v.is_finite() {
-                return Some(format!("equalise.{name} is {v}; it must be finite"));
+        for (field, value) in [("spread", self.spread), ("l5_fraction", self.l5_fraction)] {
+            if !value.is_finite() {
+                return Err(ProtocolError::NotFinite { field, value });
             }
         }
         if !(2..=MAX_SCAN_POINTS).contains(&self.scan_points) {
-            return Some(format!(
-                "equalise.scan_points is {}; give 2 to {MAX_SCAN_POINTS} (each is a QP solve)",
-                self.scan_points
-            ));
+            return Err(ProtocolError::ScanPoints {
+                scan_points: self.scan_points,
+                max: MAX_SCAN_POINTS,
+            });
         }
-        None
+        Ok(())
     }
 
-    /// Checks the protocol's numbers ([`Equalisation::problem`]).
-    ///
-    /// # Errors
-    /// [`ScenarioError::Scenario`] naming the field and its value.
-    pub fn validate(&self) -> Result<(), ScenarioError> {
-        self.problem()
-            .map_or(Ok(()), |p| Err(ScenarioError::Scenario(p)))
+    /// Where the root finder stops: |g| <= `tolerance` x [`ROOT_STOP_FRACTION`].
+    pub fn root_stop(&self) -> f64 {
+        self.tolerance * ROOT_STOP_FRACTION
     }
 }
 
@@ -137,16 +141,6 @@ pub struct EqualisedPoint {
     pub qp_solves: usize,
 }
 
-fn spread_of(r: &Response) -> f64 {
-    let c = &r.evaluation.compression_lb;
-    let c1 = c[Level::L1L2];
-    if c1 > 0.0 {
-        c[Level::L5S1] / c1 - 1.0
-    } else {
-        f64::NAN
-    }
-}
-
 /// Applies the protocol at one posture and load.
 pub fn equalise(
     responder: &mut Responder,
@@ -169,10 +163,7 @@ pub fn equalise(
             weights,
             t_lim,
         ) {
-            Ok(r) => {
-                let g = spread_of(&r) - target;
-                Ok(g.is_finite().then_some((g, r)))
-            }
+            Ok(r) => Ok(spread(&r.evaluation.compression_lb).map(|s| (s - target, r))),
             // A center on a ligament line has no answer, and at some centers no activities
             // keep every ligament tension >= 0; the scan steps over both.
             Err(ScenarioError::Statics(_) | ScenarioError::Infeasible { .. }) => Ok(None),
@@ -205,7 +196,7 @@ pub fn equalise(
         let g_at = |k: usize| scan[k].1.as_ref().map_or(f64::NAN, |v| v.0);
         let end = illinois(
             ((xs[i], g_at(i)), (xs[j], g_at(j))),
-            protocol.tolerance * 1e-3,
+            protocol.root_stop(),
             &mut eval,
         )?;
         if let Some(end) = end
@@ -240,6 +231,123 @@ pub fn equalise(
                     .into(),
         }),
     }
+}
+
+/// The largest secant step of the neighbour start, fraction of the disc depth.
+pub const NEIGHBOUR_STEP_MAX: f64 = 0.1;
+/// The first step of the neighbour start when no slope is known yet, fraction of the disc
+/// depth.
+pub const NEIGHBOUR_FIRST_STEP: f64 = 0.01;
+/// Secant steps of the neighbour start before it gives up and runs the full protocol.
+pub const NEIGHBOUR_PROBES: usize = 6;
+
+/// Where the previous angle's root search ended: its L1/L2 center and, once known, the
+/// slope of the spread there.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct Guess {
+    pub(crate) x: f64,
+    pub(crate) slope: Option<f64>,
+}
+
+pub(crate) struct Found {
+    pub(crate) point: EqualisedPoint,
+    pub(crate) slope: Option<f64>,
+}
+
+/// The neighbour start ([`sweep`](crate::sweep)'s module docs). `None`: fall back to [`equalise`].
+pub(crate) fn equalise_near(
+    responder: &mut Responder,
+    prepared: &PreparedPosture,
+    load: Pounds,
+    weights: &Weights,
+    t_lim: Option<Pounds>,
+    protocol: &Equalisation,
+    guess: Guess,
+) -> Option<Found> {
+    let start = responder.solves();
+    let mut found = search_near(responder, prepared, load, weights, t_lim, protocol, guess)?;
+    found.point.qp_solves = responder.solves() - start;
+    Some(found)
+}
+
+fn search_near(
+    responder: &mut Responder,
+    prepared: &PreparedPosture,
+    load: Pounds,
+    weights: &Weights,
+    t_lim: Option<Pounds>,
+    protocol: &Equalisation,
+    guess: Guess,
+) -> Option<Found> {
+    let bracket = protocol
+        .bracket
+        .min(prepared.posture.reaction_fraction_limit());
+    let target = protocol.spread;
+    let stop = protocol.root_stop();
+    let mut eval = |x: f64| -> Option<(f64, Response)> {
+        let r = responder
+            .respond(
+                prepared,
+                &fractions(x, protocol.l5_fraction),
+                load,
+                weights,
+                t_lim,
+            )
+            .ok()?;
+        let g = spread(&r.evaluation.compression_lb)? - target;
+        Some((g, r))
+    };
+    let accept = |x: f64, g: f64, r: Response, slope: Option<f64>| Found {
+        point: EqualisedPoint {
+            equalised: true,
+            spread: g + target,
+            within_thesis_range: x.abs() <= protocol.thesis_range,
+            response: r,
+            qp_solves: 0, // set by `equalise_near`
+        },
+        slope: slope.filter(|s| s.is_finite() && *s != 0.0),
+    };
+
+    let mut x0 = guess.x.clamp(-bracket, bracket);
+    let (mut g0, r0) = eval(x0)?;
+    if g0.abs() <= stop {
+        return Some(accept(x0, g0, r0, guess.slope));
+    }
+    // Secant steps towards the root until the spread changes sign.
+    let mut slope = guess.slope;
+    let mut bracketed = None;
+    for _ in 0..NEIGHBOUR_PROBES {
+        let d = match slope {
+            Some(s) if s.is_finite() && s != 0.0 => {
+                (-g0 / s).clamp(-NEIGHBOUR_STEP_MAX, NEIGHBOUR_STEP_MAX)
+            }
+            _ => NEIGHBOUR_FIRST_STEP,
+        };
+        let x1 = (x0 + d).clamp(-bracket, bracket);
+        if x1 == x0 {
+            return None;
+        }
+        let (g1, r1) = eval(x1)?;
+        let s = (g1 - g0) / (x1 - x0);
+        slope = Some(s);
+        if g1.abs() <= stop {
+            return Some(accept(x1, g1, r1, slope));
+        }
+        if g1.signum() != g0.signum() {
+            bracketed = Some(((x0, g0), (x1, g1)));
+            break;
+        }
+        (x0, g0) = (x1, g1);
+    }
+    // The Illinois iteration of `equalise`, with its stopping rule.
+    let end = match illinois(bracketed?, stop, |x| {
+        Ok::<_, std::convert::Infallible>(eval(x))
+    }) {
+        Ok(end) => end?,
+        Err(never) => match never {},
+    };
+    (end.g.abs() <= protocol.tolerance)
+        .then(|| accept(end.x, end.g, end.response, end.slope.or(slope)))
 }
 
 /// Where the Illinois iteration ended: the evaluated point with the smallest |g|, and the slope

@@ -13,12 +13,14 @@ pub mod calibrate;
 pub mod equalise;
 mod error;
 pub mod figures;
+pub mod file;
+pub mod point;
 pub mod response;
 pub mod scenario;
 pub mod sweep;
 pub mod table_8_1;
 
-pub use error::ScenarioError;
+pub use error::{Input, ProtocolError, ScenarioError, ScenarioFileError, SweepError};
 
 /// The reference subject, `fixtures/subjects/reference.toml`, built into the library.
 pub const REFERENCE_SUBJECT: &str = include_str!(concat!(

@@ -4,11 +4,13 @@
 use lumbar_anatomy::{Level, Subject};
 use lumbar_geom::{Angle, Pounds};
 use lumbar_statics::Weights;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Serialize, Serializer};
 
-use crate::equalise::{Equalisation, EqualisedPoint, equalise};
+use crate::equalise::Equalisation;
 use crate::error::ScenarioError;
-use crate::response::{PointFields, PreparedPosture, Responder};
+use crate::file::Reaction;
+use crate::point::{LoadCase, PointResult, PointSolver, PointValues, Start};
+use crate::scenario::ValuesJson;
 
 /// The thesis's Table 8.1, transcribed in `fixtures/thesis/table_8_1.toml`.
 pub const THESIS_TABLE_8_1: &str = include_str!(concat!(
@@ -78,44 +80,73 @@ struct ThesisTable {
     row: Vec<ThesisRow>,
 }
 
-/// The rows of Table 8.1 as published, heaviest first (the thesis's order), with P4 and P5.
-pub fn thesis_rows() -> (Vec<ThesisRow>, f64, f64) {
-    let t: ThesisTable = toml::from_str(THESIS_TABLE_8_1)
-        .unwrap_or_else(|e| unreachable!("the transcription is valid TOML: {e}"));
-    (t.row, t.p4, t.p5)
+/// Table 8.1 as published: its rows, heaviest first (the thesis's order), and the P4 and P5
+/// of every row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThesisTable81 {
+    /// The rows.
+    pub rows: Vec<ThesisRow>,
+    /// P4, the same in every row.
+    pub p4: f64,
+    /// P5, the same in every row.
+    pub p5: f64,
 }
 
-/// One equalised point of a row, in the JSON shape of `lumbar reproduce table-8-1`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// The rows of Table 8.1 as published ([`THESIS_TABLE_8_1`]).
+pub fn thesis_rows() -> ThesisTable81 {
+    let t: ThesisTable = toml::from_str(THESIS_TABLE_8_1)
+        .unwrap_or_else(|e| unreachable!("the transcription is valid TOML: {e}"));
+    ThesisTable81 {
+        rows: t.row,
+        p4: t.p4,
+        p5: t.p5,
+    }
+}
+
+/// One point of a row: its angle and the point.
+#[derive(Clone, Debug, PartialEq)]
 pub struct TablePoint {
     /// The flexion angle, degrees.
     pub flexion_deg: f64,
-    /// Whether the spread C5/C1 - 1 reached 20% +/- 0.05%.
-    pub equalised: bool,
-    /// Whether the L1/L2 center of reaction lies within the thesis's +/-0.4.
-    pub within_thesis_range: bool,
-    /// The spread reached.
-    pub spread: f64,
-    /// The point's fields.
-    #[serde(flatten)]
-    pub fields: PointFields,
-    /// The objective of eq. 7.1 at the optimum.
-    pub objective: f64,
-    /// QP solves spent on the point (scan and root finding).
-    pub qp_solves: usize,
+    /// The point.
+    pub result: PointResult,
 }
 
 impl TablePoint {
-    fn new(flexion_deg: f64, p: &EqualisedPoint) -> Self {
-        TablePoint {
-            flexion_deg,
-            equalised: p.equalised,
-            within_thesis_range: p.within_thesis_range,
-            spread: p.spread,
-            fields: PointFields::new(&p.response.reaction_fraction, &p.response.evaluation),
-            objective: p.response.objective,
-            qp_solves: p.qp_solves,
+    /// The point's values, if it has any ([`PointResult::values`]).
+    pub fn values(&self) -> Option<&crate::point::PointValues> {
+        self.result.values()
+    }
+
+    /// Whether the point is equalised ([`PointResult::equalised`]).
+    pub fn equalised(&self) -> bool {
+        self.result.equalised()
+    }
+}
+
+/// The JSON of a row's point (`lumbar reproduce table-8-1 --format json`).
+#[derive(Serialize)]
+struct TablePointJson<'a> {
+    flexion_deg: f64,
+    equalised: bool,
+    #[serde(flatten)]
+    values: Option<ValuesJson<'a>>,
+    qp_solves: usize,
+    #[serde(flatten)]
+    failure: Option<crate::scenario::FailureJson<'a>>,
+}
+
+impl Serialize for TablePoint {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (values, failure) = ValuesJson::of(&self.result);
+        TablePointJson {
+            flexion_deg: self.flexion_deg,
+            equalised: self.result.equalised(),
+            values,
+            qp_solves: self.result.qp_solves,
+            failure,
         }
+        .serialize(s)
     }
 }
 
@@ -150,17 +181,22 @@ pub struct Table {
     pub rows: Vec<TableRow>,
 }
 
-/// The maxima over the angles of one row's points.
+/// The maxima over the angles of one row's points that have values (a point that could not
+/// be solved has none).
 pub fn row_results(points: &[TablePoint]) -> RowResults {
+    maxima(points.iter().filter_map(|p| p.result.values()))
+}
+
+fn maxima<'a>(values: impl Iterator<Item = &'a PointValues> + Clone) -> RowResults {
     let max =
-        |f: &dyn Fn(&TablePoint) -> f64| points.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+        |f: &dyn Fn(&PointValues) -> f64| values.clone().map(f).fold(f64::NEG_INFINITY, f64::max);
     let l5 = Level::L5S1.index();
     RowResults {
-        c5_lb: max(&|p| p.fields.compression_lb[l5]),
-        l5_inlb: max(&|p| -p.fields.ligament_moment_inlb[l5]),
-        m5_inlb: max(&|p| -p.fields.muscle_moment_inlb[l5]),
-        max_activity_psi: max(&|p| {
-            p.fields
+        c5_lb: max(&|v| v.fields.compression_lb[l5]),
+        l5_inlb: max(&|v| -v.fields.ligament_moment_inlb[l5]),
+        m5_inlb: max(&|v| -v.fields.muscle_moment_inlb[l5]),
+        max_activity_psi: max(&|v| {
+            v.fields
                 .activity_psi
                 .iter()
                 .copied()
@@ -170,36 +206,60 @@ pub fn row_results(points: &[TablePoint]) -> RowResults {
 }
 
 /// The row's maxima over its equalised points (the thesis's maxima are over equalised
-/// lifts); over all points if none was equalised, which `all_equalised = false` flags.
+/// lifts); over all points with values if none was equalised, which `all_equalised = false`
+/// flags.
 pub fn equalised_maxima(points: &[TablePoint]) -> RowResults {
-    let equalised: Vec<TablePoint> = points.iter().filter(|p| p.equalised).cloned().collect();
-    if equalised.is_empty() {
-        row_results(points)
+    if points.iter().any(|p| p.result.equalised()) {
+        maxima(
+            points
+                .iter()
+                .filter(|p| p.result.equalised())
+                .filter_map(|p| p.result.values()),
+        )
     } else {
-        row_results(&equalised)
+        row_results(points)
     }
 }
 
-/// Runs one row of the table on a subject.
+/// The load case of one row at one angle: the row's weights and ALPHA_0, no T_LIM, the
+/// protocol.
+pub fn load_case(
+    row: &ThesisRow,
+    p4: f64,
+    p5: f64,
+    flexion_deg: f64,
+    protocol: &Equalisation,
+) -> Result<LoadCase, ScenarioError> {
+    Ok(LoadCase {
+        load: Pounds(row.weight_lb),
+        flexion: Angle::from_degrees(flexion_deg),
+        alpha0: Angle::from_degrees(row.alpha0_deg),
+        weights: Weights::new([row.p1, row.p2, row.p3, p4, p5])?,
+        t_lim: None,
+        reaction: Reaction::Equalise(*protocol),
+    })
+}
+
+/// Runs one row of the table on a subject, the angles in order on `solver`.
+///
+/// # Errors
+/// [`ScenarioError::Statics`] for invalid weights; a point that cannot be solved is that
+/// point's outcome.
 pub fn run_row(
     subject: &Subject,
     row: &ThesisRow,
     p4: f64,
     p5: f64,
     protocol: &Equalisation,
-    responder: &mut Responder,
+    solver: &mut PointSolver,
 ) -> Result<TableRow, ScenarioError> {
-    let weights = Weights::new([row.p1, row.p2, row.p3, p4, p5])?;
-    let load = Pounds(row.weight_lb);
     let mut points = Vec::with_capacity(FLEXION_DEG.len());
     for &deg in &FLEXION_DEG {
-        let prepared = PreparedPosture::new(
-            subject,
-            Angle::from_degrees(row.alpha0_deg),
-            Angle::from_degrees(deg),
-        )?;
-        let p = equalise(responder, &prepared, load, &weights, None, protocol)?;
-        points.push(TablePoint::new(deg, &p));
+        let case = load_case(row, p4, p5, deg, protocol)?;
+        points.push(TablePoint {
+            flexion_deg: deg,
+            result: solver.solve_case(subject, &case),
+        });
     }
     Ok(TableRow {
         weight_lb: row.weight_lb,
@@ -209,18 +269,23 @@ pub fn run_row(
         alpha0_deg: row.alpha0_deg,
         results: equalised_maxima(&points),
         thesis: row.results(),
-        all_equalised: points.iter().all(|p| p.equalised),
+        all_equalised: points.iter().all(|p| p.result.equalised()),
         points,
     })
 }
 
-/// Runs the whole table on a subject.
+/// Runs the whole table on a subject, every point with one [`PointSolver`] and the full
+/// protocol, in the thesis's order.
+///
+/// # Errors
+/// As [`run_row`].
 pub fn run(subject: &Subject, protocol: &Equalisation) -> Result<Table, ScenarioError> {
-    let (rows, p4, p5) = thesis_rows();
-    let mut responder = Responder::new();
-    let rows = rows
+    let thesis = thesis_rows();
+    let mut solver = PointSolver::new(Start::FullProtocol);
+    let rows = thesis
+        .rows
         .iter()
-        .map(|r| run_row(subject, r, p4, p5, protocol, &mut responder))
+        .map(|r| run_row(subject, r, thesis.p4, thesis.p5, protocol, &mut solver))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Table { rows })
 }

@@ -16,7 +16,12 @@ fn subject() -> Subject {
 fn activity(run: &ScenarioRun, group: usize) -> Vec<(f64, f64)> {
     run.points
         .iter()
-        .map(|p| (p.flexion_deg, p.fields.activity_psi[group]))
+        .map(|p| {
+            (
+                p.flexion_deg,
+                p.values().unwrap().fields.activity_psi[group],
+            )
+        })
         .collect()
 }
 
@@ -45,7 +50,13 @@ fn fig_8_4a_the_muscle_activity_rises_with_flexion_and_keeps_rising_after_50() {
         .map(|p| {
             (
                 p.flexion_deg,
-                p.fields.activity_psi.iter().copied().fold(0.0, f64::max),
+                p.values()
+                    .unwrap()
+                    .fields
+                    .activity_psi
+                    .iter()
+                    .copied()
+                    .fold(0.0, f64::max),
             )
         })
         .collect();
@@ -72,7 +83,13 @@ fn fig_8_4b_lower_p3_lowers_the_muscle_activity_after_50() {
             .map(|p| {
                 (
                     p.flexion_deg,
-                    p.fields.activity_psi.iter().copied().fold(0.0, f64::max),
+                    p.values()
+                        .unwrap()
+                        .fields
+                        .activity_psi
+                        .iter()
+                        .copied()
+                        .fold(0.0, f64::max),
                 )
             })
             .collect()
@@ -123,7 +140,7 @@ fn fig_8_6_l1_center_migrates_posteriorly_earlier_for_lower_weights() {
         let f: Vec<f64> = c
             .points
             .iter()
-            .map(|p| p.fields.reaction_fraction[0])
+            .map(|p| p.values().unwrap().fields.reaction_fraction[0])
             .collect();
         assert!(
             f.last().unwrap() < f.first().unwrap(),
@@ -142,7 +159,8 @@ fn fig_8_6_l1_center_migrates_posteriorly_earlier_for_lower_weights() {
     let lightest = fig.weights.last().unwrap();
     for (h, l) in heaviest.points.iter().zip(&lightest.points).skip(3) {
         assert!(
-            l.fields.reaction_fraction[0] < h.fields.reaction_fraction[0],
+            l.values().unwrap().fields.reaction_fraction[0]
+                < h.values().unwrap().fields.reaction_fraction[0],
             "{} deg",
             h.flexion_deg
         );

@@ -1,6 +1,7 @@
 //! The bad scenario files under `fixtures/invalid/scenario-*.toml` (tools/make_invalid_other.py):
 //! each is rejected with the error its first line announces (`# expect: Variant: text`), by
-//! the parser, the `[sweep]` validation, or (for a `# run:` file) by running its cases.
+//! the parser, the `[sweep]` validation, or (for a `# run:` file) by running its cases, where
+//! the variant is the outcome of the first point without a solution (`Infeasible`, `Failed`).
 
 use std::path::Path;
 
@@ -16,7 +17,8 @@ fn scenario_variant(e: &ScenarioError) -> String {
         ScenarioError::Statics(_) => "Statics".into(),
         ScenarioError::Infeasible { .. } => "Infeasible".into(),
         ScenarioError::Solver { .. } => "Solver".into(),
-        ScenarioError::Scenario(_) => "Scenario".into(),
+        // The file's own errors: its TOML, schema, cases and protocol numbers.
+        ScenarioError::File(_) | ScenarioError::Protocol(_) => "Scenario".into(),
         _ => "unknown".into(),
     }
 }
@@ -45,7 +47,10 @@ fn error_of(path: &Path, text: &str) -> Option<(String, String)> {
         }
     }
     match run(&s, &subject) {
-        Ok(_) => None,
+        Ok(r) => r.points.iter().find_map(|p| {
+            let error = p.result.outcome.error()?;
+            Some((format!("{:?}", p.result.status()), error.to_owned()))
+        }),
         Err(e) => Some((scenario_variant(&e), e.to_string())),
     }
 }

@@ -113,7 +113,13 @@ fn a_scan_of_2_to_the_64_points_is_an_error_not_a_capacity_overflow() {
         &protocol,
     )
     .unwrap_err();
-    assert!(matches!(e, ScenarioError::Scenario(_)), "{e:?}");
+    assert!(
+        matches!(
+            e,
+            ScenarioError::Protocol(lumbar_scenarios::ProtocolError::ScanPoints { .. })
+        ),
+        "{e:?}"
+    );
     let text = e.to_string();
     assert!(
         text.contains("equalise.scan_points") && text.contains(&usize::MAX.to_string()),

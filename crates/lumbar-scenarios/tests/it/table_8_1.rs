@@ -19,7 +19,7 @@ use crate::golden::{subject, table, table_wide_bracket};
 // ---- the equalisation ----
 
 fn spread(p: &lumbar_scenarios::table_8_1::TablePoint) -> f64 {
-    let c = p.fields.compression_lb;
+    let c = p.values().unwrap().fields.compression_lb;
     c[4] / c[0] - 1.0
 }
 
@@ -30,14 +30,14 @@ fn the_49_points_from_10_to_70_degrees_are_equalised_within_the_disc() {
     for row in &table().rows {
         for p in row.points.iter().filter(|p| p.flexion_deg >= 10.0) {
             assert!(
-                p.equalised && (spread(p) - 0.20).abs() <= 0.0005,
+                p.equalised() && (spread(p) - 0.20).abs() <= 0.0005,
                 "{} lb at {} deg: spread {:.5}, L1 center {:+.3}",
                 row.weight_lb,
                 p.flexion_deg,
                 spread(p),
-                p.fields.reaction_fraction[0]
+                p.values().unwrap().fields.reaction_fraction[0]
             );
-            assert!(p.fields.reaction_fraction[0].abs() <= 0.5);
+            assert!(p.values().unwrap().fields.reaction_fraction[0].abs() <= 0.5);
             n += 1;
         }
     }
@@ -51,7 +51,7 @@ fn with_the_wide_bracket_all_56_points_equalise_the_erect_ones_outside_the_disc(
     for row in &table_wide_bracket().rows {
         for p in &row.points {
             assert!(
-                p.equalised && (spread(p) - 0.20).abs() <= 0.0005,
+                p.equalised() && (spread(p) - 0.20).abs() <= 0.0005,
                 "{} lb at {} deg: spread {:.5}",
                 row.weight_lb,
                 p.flexion_deg,
@@ -61,13 +61,13 @@ fn with_the_wide_bracket_all_56_points_equalise_the_erect_ones_outside_the_disc(
         let erect = &row.points[0];
         assert_eq!(erect.flexion_deg, 0.0);
         assert!(
-            erect.fields.reaction_fraction[0] > 0.5,
+            erect.values().unwrap().fields.reaction_fraction[0] > 0.5,
             "{} lb: {}",
             row.weight_lb,
-            erect.fields.reaction_fraction[0]
+            erect.values().unwrap().fields.reaction_fraction[0]
         );
         assert!(
-            erect.fields.activity_psi[5] > 0.0,
+            erect.values().unwrap().fields.activity_psi[5] > 0.0,
             "rectus abdominis silent"
         );
     }
@@ -77,7 +77,7 @@ fn with_the_wide_bracket_all_56_points_equalise_the_erect_ones_outside_the_disc(
 
 #[test]
 fn the_table_has_the_calibration_rows_and_four_prediction_rows() {
-    let (rows, _, _) = thesis_rows();
+    let rows = thesis_rows().rows;
     let cal: Vec<f64> = rows
         .iter()
         .map(|r| r.weight_lb)

@@ -28,7 +28,7 @@ fn value(column: Column, x: f64) -> String {
 }
 
 fn table_8_1_region() -> String {
-    let (thesis, _, _) = thesis_rows();
+    let thesis = thesis_rows().rows;
     let gaps = gaps(table(), &thesis);
     let mut s = String::new();
     s.push_str(
@@ -76,7 +76,7 @@ fn table_8_1_region() -> String {
     let mut angles = Vec::new();
     let mut top_groups = Vec::new();
     for row in &table().rows {
-        let eq: Vec<&TablePoint> = row.points.iter().filter(|p| p.equalised).collect();
+        let eq: Vec<&TablePoint> = row.points.iter().filter(|p| p.equalised()).collect();
         let argmax = |f: &dyn Fn(&TablePoint) -> f64| {
             eq.iter()
                 .copied()
@@ -85,16 +85,36 @@ fn table_8_1_region() -> String {
         };
         let l5 = 4;
         for f in [
-            &(|p: &TablePoint| p.fields.compression_lb[l5]) as &dyn Fn(&TablePoint) -> f64,
-            &|p: &TablePoint| -p.fields.ligament_moment_inlb[l5],
-            &|p: &TablePoint| -p.fields.muscle_moment_inlb[l5],
-            &|p: &TablePoint| p.fields.activity_psi.iter().copied().fold(0.0, f64::max),
+            &(|p: &TablePoint| p.values().unwrap().fields.compression_lb[l5])
+                as &dyn Fn(&TablePoint) -> f64,
+            &|p: &TablePoint| -p.values().unwrap().fields.ligament_moment_inlb[l5],
+            &|p: &TablePoint| -p.values().unwrap().fields.muscle_moment_inlb[l5],
+            &|p: &TablePoint| {
+                p.values()
+                    .unwrap()
+                    .fields
+                    .activity_psi
+                    .iter()
+                    .copied()
+                    .fold(0.0, f64::max)
+            },
         ] {
             angles.push(argmax(f).flexion_deg);
         }
-        let p = argmax(&|p| p.fields.activity_psi.iter().copied().fold(0.0, f64::max));
+        let p = argmax(&|p| {
+            p.values()
+                .unwrap()
+                .fields
+                .activity_psi
+                .iter()
+                .copied()
+                .fold(0.0, f64::max)
+        });
         let g = (0..7)
-            .max_by(|&i, &j| p.fields.activity_psi[i].total_cmp(&p.fields.activity_psi[j]))
+            .max_by(|&i, &j| {
+                p.values().unwrap().fields.activity_psi[i]
+                    .total_cmp(&p.values().unwrap().fields.activity_psi[j])
+            })
             .unwrap();
         top_groups.push(MuscleGroup::ALL[g]);
     }
@@ -135,10 +155,14 @@ fn equalisation_region() -> String {
             }
             let _ = write!(header, " {} lb, {} deg |", row.weight_lb, p.flexion_deg);
             sep.push_str(" ---: |");
-            let _ = write!(at_disc, " {:+.3} |", p.spread);
-            let _ = write!(where_f1, " {:+.2} |", p.fields.reaction_fraction[0]);
+            let _ = write!(at_disc, " {:+.3} |", p.values().unwrap().spread.unwrap());
+            let _ = write!(
+                where_f1,
+                " {:+.2} |",
+                p.values().unwrap().fields.reaction_fraction[0]
+            );
             let f = if super::spread_within(w) {
-                format!("{:+.2}", w.fields.reaction_fraction[0])
+                format!("{:+.2}", w.values().unwrap().fields.reaction_fraction[0])
             } else {
                 "none".to_owned()
             };
@@ -158,7 +182,7 @@ fn recruitment_region() -> String {
     for g in MuscleGroup::ALL {
         let a: Vec<f64> = points
             .iter()
-            .map(|p| p.fields.activity_psi[g.index()])
+            .map(|p| p.values().unwrap().fields.activity_psi[g.index()])
             .filter(|&a| a > RECRUITED_PSI)
             .collect();
         if a.is_empty() {
@@ -230,7 +254,7 @@ fn figures_region() -> String {
             let a: Vec<f64> = run
                 .points
                 .iter()
-                .map(|p| p.fields.activity_psi[g.index()])
+                .map(|p| p.values().unwrap().fields.activity_psi[g.index()])
                 .collect();
             let max = a.iter().copied().fold(0.0, f64::max);
             if max > RECRUITED_PSI {

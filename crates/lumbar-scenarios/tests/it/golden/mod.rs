@@ -160,7 +160,12 @@ pub(crate) struct Claim {
 fn activity(run: &ScenarioRun, g: MuscleGroup) -> Vec<(f64, f64)> {
     run.points
         .iter()
-        .map(|p| (p.flexion_deg, p.fields.activity_psi[g.index()]))
+        .map(|p| {
+            (
+                p.flexion_deg,
+                p.values().unwrap().fields.activity_psi[g.index()],
+            )
+        })
         .collect()
 }
 
@@ -179,8 +184,8 @@ fn higher(b: f64, a: f64) -> bool {
 }
 
 fn spread_within(p: &lumbar_scenarios::table_8_1::TablePoint) -> bool {
-    let c = p.fields.compression_lb;
-    p.equalised && (c[4] / c[0] - 1.2).abs() <= 0.0005
+    let c = p.values().unwrap().fields.compression_lb;
+    p.equalised() && (c[4] / c[0] - 1.2).abs() <= 0.0005
 }
 
 /// The thesis's descriptions of its figures and of its protocol, evaluated on our results.
@@ -265,7 +270,7 @@ fn posterior_migration(table: &Table) -> bool {
     let f = |r: &lumbar_scenarios::table_8_1::TableRow| -> Vec<f64> {
         r.points
             .iter()
-            .map(|p| p.fields.reaction_fraction[0])
+            .map(|p| p.values().unwrap().fields.reaction_fraction[0])
             .collect()
     };
     let moves_back = table.rows.iter().all(|r| {
@@ -278,7 +283,10 @@ fn posterior_migration(table: &Table) -> bool {
         .iter()
         .zip(&light.points)
         .skip(3)
-        .all(|(h, l)| l.fields.reaction_fraction[0] < h.fields.reaction_fraction[0]);
+        .all(|(h, l)| {
+            l.values().unwrap().fields.reaction_fraction[0]
+                < h.values().unwrap().fields.reaction_fraction[0]
+        });
     moves_back && earlier
 }
 
@@ -341,7 +349,7 @@ fn calibration_parameters_and_residuals() {
 
 #[test]
 fn thesis_gaps() {
-    let (thesis, _, _) = thesis_rows();
+    let thesis = thesis_rows().rows;
     let mut lines = Vec::new();
     for g in gaps(table(), &thesis) {
         let key = format!("table_8_1.{} lb.{}", g.weight_lb, g.column);
@@ -371,7 +379,7 @@ fn the_entries_within_10_percent_stay_within_10_percent() {
         (25.0, Column::Act),
         (0.0, Column::C5),
     ];
-    let (thesis, _, _) = thesis_rows();
+    let thesis = thesis_rows().rows;
     let gaps = gaps(table(), &thesis);
     for (w, c) in WITHIN {
         let g = gaps

@@ -1,0 +1,320 @@
+//! Scenario files (TOML, schema 1), the file types and nothing else: a subject, loads, angles,
+//! ALPHA_0, weights, an optional ligament limit and the centers of reaction, as cases run one
+//! after another, and an optional `[sweep]` grid. Every scenario of the thesis is one file
+//! under `fixtures/scenarios/`; copy one to make your own. The schema is documented in
+//! `docs/cli.md`. [`scenario`](crate::scenario) runs the cases and [`sweep`](crate::sweep) the
+//! grid; this module depends on neither.
+
+use lumbar_anatomy::Subject;
+use lumbar_geom::{Angle, Pounds};
+use lumbar_statics::Weights;
+use serde::{Deserialize, Serialize};
+
+use crate::equalise::Equalisation;
+use crate::error::{Input, ScenarioError, ScenarioFileError};
+use crate::point::LoadCase;
+
+/// How the centers of reaction are chosen.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Reaction {
+    /// Fixed fractions of the disc depth from the disc centre, positive anterior, L1/L2 first.
+    Fractions([f64; 5]),
+    /// The Table 8.1 protocol (section 8.5): L5/S1 at +0.4, L1/L2 found so that C5/C1 - 1 is
+    /// 20% +/- 0.05%, the levels between interpolated.
+    Equalise(Equalisation),
+}
+
+/// One case: a set of flexion angles with the same inputs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// A label for output (e.g. "P3 = 0.19").
+    #[serde(default)]
+    pub label: String,
+    /// The flexion angles, degrees.
+    pub flexion_deg: Vec<f64>,
+    /// The load in the hands, lb (default: the scenario's).
+    pub load_lb: Option<f64>,
+    /// ALPHA_0, degrees (default: the scenario's).
+    pub alpha0_deg: Option<f64>,
+    /// P1..P5 (default: the scenario's).
+    pub weights: Option<[f64; 5]>,
+    /// T_LIM, lb; `t_lim_lb = 0` is not allowed, leave it out for no limit (default: the
+    /// scenario's).
+    pub t_lim_lb: Option<f64>,
+    /// Set to true to drop the scenario's T_LIM in this case.
+    #[serde(default)]
+    pub no_t_lim: bool,
+    /// The centers of reaction (default: the scenario's).
+    pub reaction: Option<Reaction>,
+}
+
+/// An axis in a scenario file: `{ from = 0.0, to = 400.0, step = 1.0 }`.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisSection {
+    /// The first value.
+    pub from: f64,
+    /// The last value; TO - FROM must be a whole number of steps.
+    pub to: f64,
+    /// The step, > 0.
+    pub step: f64,
+}
+
+/// The `[sweep]` section of a scenario file: the grid a `lumbar sweep --scenario` runs with
+/// the scenario's subject, ALPHA_0, weights, T_LIM and centers of reaction.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSection {
+    /// The loads, lb.
+    pub loads_lb: AxisSection,
+    /// The flexion angles, degrees.
+    pub angles_deg: AxisSection,
+    /// ALPHA_0 from Table 8.1's (weight, ALPHA_0) pairs instead of the scenario's
+    /// `alpha0_deg` ([`Alpha0::from_table_8_1`](crate::sweep::Alpha0::from_table_8_1)).
+    #[serde(default)]
+    pub alpha0_from_table_8_1: bool,
+}
+
+/// A scenario file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// The schema, 1.
+    pub schema: u32,
+    /// The scenario's name.
+    pub name: String,
+    /// What it reproduces or explores.
+    #[serde(default)]
+    pub description: String,
+    /// Where its inputs come from (thesis section, or a choice documented in
+    /// docs/thesis-gaps.md).
+    pub source: String,
+    /// The subject file, relative to the scenario file; absent for the built-in reference
+    /// subject.
+    pub subject: Option<String>,
+    /// The load in the hands, lb.
+    pub load_lb: f64,
+    /// ALPHA_0, degrees.
+    pub alpha0_deg: f64,
+    /// P1..P5.
+    pub weights: [f64; 5],
+    /// T_LIM, lb, if any.
+    pub t_lim_lb: Option<f64>,
+    /// The centers of reaction.
+    pub reaction: Reaction,
+    /// The cases, run in order (none if the file has a `[sweep]` section instead).
+    #[serde(default)]
+    pub case: Vec<Case>,
+    /// A grid of loads x angles for `lumbar sweep --scenario` (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSection>,
+}
+
+/// A case with the scenario's defaults filled in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedCase {
+    /// The case's label.
+    pub label: String,
+    /// The flexion angles, degrees.
+    pub flexion_deg: Vec<f64>,
+    /// The load in the hands, lb.
+    pub load_lb: f64,
+    /// ALPHA_0, degrees.
+    pub alpha0_deg: f64,
+    /// P1..P5.
+    pub weights: [f64; 5],
+    /// T_LIM, lb, if any.
+    pub t_lim_lb: Option<f64>,
+    /// The centers of reaction.
+    pub reaction: Reaction,
+}
+
+impl ResolvedCase {
+    /// The load case at one of the case's angles.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Statics`] if the weights are invalid.
+    pub fn load_case(&self, flexion_deg: f64) -> Result<LoadCase, ScenarioError> {
+        Ok(LoadCase {
+            load: Pounds(self.load_lb),
+            flexion: Angle::from_degrees(flexion_deg),
+            alpha0: Angle::from_degrees(self.alpha0_deg),
+            weights: Weights::new(self.weights)?,
+            t_lim: self.t_lim_lb.map(Pounds),
+            reaction: self.reaction.clone(),
+        })
+    }
+
+    /// The smallest and the largest angle.
+    pub fn angle_range_deg(&self) -> (f64, f64) {
+        let lo = self
+            .flexion_deg
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        let hi = self
+            .flexion_deg
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    }
+}
+
+impl Scenario {
+    /// Parses a scenario file; errors carry the TOML line and column, or name the field.
+    ///
+    /// # Errors
+    /// [`ScenarioError::File`]: not TOML, not schema 1, no cases and no sweep, a case without
+    /// angles, or an equalisation protocol's numbers.
+    pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(ScenarioFileError::from)?;
+        if s.schema != 1 {
+            return Err(ScenarioFileError::Schema { schema: s.schema }.into());
+        }
+        if s.case.is_empty() && s.sweep.is_none() {
+            return Err(ScenarioFileError::Empty.into());
+        }
+        if let Some(case) = s.case.iter().position(|c| c.flexion_deg.is_empty()) {
+            return Err(ScenarioFileError::NoAngles { case }.into());
+        }
+        // A protocol's numbers bound the work of every equalised point (its scan size).
+        let reactions = std::iter::once(("reaction".to_string(), &s.reaction)).chain(
+            s.case
+                .iter()
+                .enumerate()
+                .filter_map(|(i, c)| Some((format!("case[{i}].reaction"), c.reaction.as_ref()?))),
+        );
+        for (field, r) in reactions {
+            if let Reaction::Equalise(q) = r {
+                q.validate()
+                    .map_err(|source| ScenarioFileError::Protocol { field, source })?;
+            }
+        }
+        Ok(s)
+    }
+
+    /// The cases with the scenario's defaults filled in, in order.
+    pub fn cases(&self) -> Vec<ResolvedCase> {
+        self.case
+            .iter()
+            .map(|c| ResolvedCase {
+                label: c.label.clone(),
+                flexion_deg: c.flexion_deg.clone(),
+                load_lb: c.load_lb.unwrap_or(self.load_lb),
+                alpha0_deg: c.alpha0_deg.unwrap_or(self.alpha0_deg),
+                weights: c.weights.unwrap_or(self.weights),
+                t_lim_lb: if c.no_t_lim {
+                    None
+                } else {
+                    c.t_lim_lb.or(self.t_lim_lb)
+                },
+                reaction: c.reaction.clone().unwrap_or_else(|| self.reaction.clone()),
+            })
+            .collect()
+    }
+
+    /// Checks the scenario as deeply as a run would, without running it: every case's
+    /// weights, and its load, ALPHA_0, T_LIM and centers of reaction at its smallest and
+    /// largest angle ([`LoadCase::validate`]), then the `[sweep]` grid
+    /// ([`SweepSpec::validate`](crate::sweep::SweepSpec::validate)).
+    ///
+    /// # Errors
+    /// [`ScenarioError::File`] naming the case and the field ([`ScenarioFileError::Case`],
+    /// [`ScenarioFileError::Sweep`], [`ScenarioFileError::Grid`]).
+    pub fn validate(&self, subject: &Subject) -> Result<(), ScenarioError> {
+        for (i, c) in self.cases().iter().enumerate() {
+            let at = |input: Input, problem: String| ScenarioFileError::Case {
+                case: i,
+                input,
+                problem,
+            };
+            let (lo, hi) = c.angle_range_deg();
+            for deg in [lo, hi] {
+                let case = c
+                    .load_case(deg)
+                    .map_err(|e| at(Input::Weights, e.to_string()))?;
+                case.validate(subject).map_err(|e| match e {
+                    ScenarioError::Input { input, problem } => at(input, problem).into(),
+                    other => other,
+                })?;
+            }
+        }
+        if self.sweep.is_some() {
+            let sweep_error = |e: crate::error::SweepError| match e {
+                crate::error::SweepError::Input { input, problem } => {
+                    ScenarioFileError::Sweep { input, problem }
+                }
+                other => ScenarioFileError::Grid(other),
+            };
+            let spec = crate::sweep::SweepSpec::from_scenario(self).map_err(sweep_error)?;
+            spec.validate(subject).map_err(sweep_error)?;
+        }
+        Ok(())
+    }
+}
+
+/// The scenario files of the thesis's figures, built into the library (the same text as
+/// `fixtures/scenarios/*.toml`).
+pub mod builtin {
+    /// Figure 8.4a.
+    pub const FIG_8_4A: &str = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/scenarios/fig-8-4a.toml"
+    ));
+    /// Figure 8.4b.
+    pub const FIG_8_4B: &str = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/scenarios/fig-8-4b.toml"
+    ));
+    /// Figure 8.5.
+    pub const FIG_8_5: &str = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/scenarios/fig-8-5.toml"
+    ));
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, reason = "a test fails loudly")]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_builtin_scenarios_parse() {
+        for text in [builtin::FIG_8_4A, builtin::FIG_8_4B, builtin::FIG_8_5] {
+            Scenario::from_toml_str(text).unwrap();
+        }
+        let table = include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/scenarios/table-8-1.toml"
+        ));
+        assert_eq!(Scenario::from_toml_str(table).unwrap().case.len(), 7);
+    }
+
+    #[test]
+    fn a_typo_is_an_error_with_its_line() {
+        let bad = builtin::FIG_8_4A.replace("load_lb", "load_kg");
+        let e = Scenario::from_toml_str(&bad).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            matches!(e, ScenarioError::File(ScenarioFileError::Toml(_))),
+            "{e:?}"
+        );
+        assert!(text.contains("load_kg") && text.contains("line"), "{text}");
+    }
+
+    #[test]
+    fn a_case_takes_the_scenario_defaults_it_does_not_set() {
+        let s = Scenario::from_toml_str(builtin::FIG_8_5).unwrap();
+        let cases = s.cases();
+        assert_eq!(cases.len(), 2);
+        assert_eq!(cases[0].t_lim_lb, Some(130.0));
+        assert_eq!(
+            cases[1].t_lim_lb, None,
+            "no_t_lim drops the scenario's limit"
+        );
+        assert!(cases.iter().all(|c| c.load_lb == s.load_lb));
+    }
+}

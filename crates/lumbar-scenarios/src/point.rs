@@ -1,0 +1,542 @@
+//! The one point pipeline: a [`LoadCase`] (load, flexion, ALPHA_0, weights P1..P5, T_LIM and
+//! the centers of reaction, fixed or equalised) on a subject gives a [`PointResult`]. Table 8.1,
+//! the figures, scenario files and sweeps all compute their points with [`PointSolver::solve`];
+//! [`respond`] is the one-call form for a single point.
+//!
+//! A point that cannot carry its load (no activities satisfy T_LIM), or has no answer (a
+//! vanishing ligament lever arm, a posture appendix A cannot place, a QP that did not finish),
+//! is a [`PointOutcome`], never an error and never a NaN; only bad input is an error.
+//!
+//! ```
+//! use lumbar_anatomy::Subject;
+//! use lumbar_geom::{Angle, Pounds};
+//! use lumbar_scenarios::equalise::Equalisation;
+//! use lumbar_scenarios::file::Reaction;
+//! use lumbar_scenarios::point::{LoadCase, PointStatus, respond};
+//! use lumbar_statics::Weights;
+//!
+//! let subject = Subject::from_toml_str(lumbar_scenarios::REFERENCE_SUBJECT)?;
+//! let case = LoadCase {
+//!     load: Pounds(100.0),
+//!     flexion: Angle::from_degrees(40.0),
+//!     alpha0: Angle::from_degrees(29.0),
+//!     weights: Weights::new([0.0555, 0.0555, 0.0625, 1.0, 1.0])?,
+//!     t_lim: None,
+//!     reaction: Reaction::Equalise(Equalisation::within_disc()),
+//! };
+//! let point = respond(&subject, &case)?;
+//! assert_eq!(point.status(), PointStatus::Equalised);
+//! let v = point.values().expect("an equalised point has values");
+//! assert!((v.spread.unwrap() - 0.20).abs() <= 0.0005);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use lumbar_anatomy::{Level, PerLevel, Subject};
+use lumbar_geom::{Angle, Pounds};
+use lumbar_statics::{ConstraintKind, Weights};
+use serde::Serialize;
+
+use crate::equalise::{Equalisation, Guess, equalise, equalise_near};
+use crate::error::{Input, ScenarioError};
+use crate::file::Reaction;
+use crate::response::{PointFields, PreparedPosture, Responder, Response, describe};
+
+/// The thesis's range for a center of reaction, |fraction| <= 0.4 of the disc depth (ch. 6.2);
+/// a fixed L1/L2 center within it is `within_thesis_range`.
+pub const THESIS_RANGE: f64 = 0.4;
+
+/// One point's inputs: everything but the subject.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadCase {
+    /// The load held in the hands.
+    pub load: Pounds,
+    /// The flexion angle ALPHA (the hip-shoulder line from the vertical).
+    pub flexion: Angle,
+    /// ALPHA_0, where spine flexion ends and hip flexion begins.
+    pub alpha0: Angle,
+    /// P1..P5 of eq. 7.1.
+    pub weights: Weights,
+    /// T_LIM, the limit on the net ligament tension (eq. 7.5), if any.
+    pub t_lim: Option<Pounds>,
+    /// The centers of reaction: fixed fractions, or the Table 8.1 protocol.
+    pub reaction: Reaction,
+}
+
+impl LoadCase {
+    /// A case at fixed centers of reaction at the disc centres, without T_LIM.
+    pub fn new(load: Pounds, flexion: Angle, alpha0: Angle, weights: Weights) -> Self {
+        LoadCase {
+            load,
+            flexion,
+            alpha0,
+            weights,
+            t_lim: None,
+            reaction: Reaction::Fractions([0.0; 5]),
+        }
+    }
+
+    /// The same case with the Table 8.1 equalisation protocol.
+    pub fn equalised(self, protocol: Equalisation) -> Self {
+        LoadCase {
+            reaction: Reaction::Equalise(protocol),
+            ..self
+        }
+    }
+
+    /// Checks the inputs as a sweep of this one point does
+    /// ([`SweepSpec::validate`](crate::sweep::SweepSpec::validate)): a finite load >= 0,
+    /// ALPHA_0 in (0, 90) deg, the flexion angle in range, T_LIM > 0, centers of reaction
+    /// within the subject's limit, a valid protocol.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Input`] naming the input and its value.
+    pub fn validate(&self, subject: &Subject) -> Result<(), ScenarioError> {
+        use crate::sweep::{Alpha0, Axis, Start, SweepSpec};
+        let input = |input: Input, e: &dyn std::fmt::Display| ScenarioError::Input {
+            input,
+            problem: e.to_string(),
+        };
+        let load = self.load.0;
+        let deg = self.flexion.degrees();
+        let spec = SweepSpec {
+            loads_lb: Axis::new(load, load, 1.0).map_err(|e| input(Input::Loads, &e))?,
+            angles_deg: Axis::new(deg, deg, 1.0).map_err(|e| input(Input::Angles, &e))?,
+            alpha0: Alpha0::FixedDeg(self.alpha0.degrees()),
+            weights: self.weights,
+            t_lim: self.t_lim,
+            reaction: self.reaction.clone(),
+            start: Start::FullProtocol,
+        };
+        spec.validate(subject).map_err(|e| match e {
+            crate::error::SweepError::Input { input, problem } => {
+                ScenarioError::Input { input, problem }
+            }
+            other => ScenarioError::Input {
+                input: Input::Loads,
+                problem: other.to_string(),
+            },
+        })
+    }
+}
+
+/// How the root search of an equalised point starts.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Start {
+    /// From the previous point's L1/L2 center, falling back to [`equalise`] (see
+    /// [`sweep`](crate::sweep)'s docs).
+    Neighbour,
+    /// [`equalise`] at every point.
+    FullProtocol,
+}
+
+/// What a point computed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointValues {
+    /// Whether the L1/L2 center lies within the thesis's +/-0.4 ([`THESIS_RANGE`], or the
+    /// protocol's `thesis_range`).
+    pub within_thesis_range: bool,
+    /// The compression spread C5/C1 - 1 ([`spread`]; none if C1 <= 0).
+    pub spread: Option<f64>,
+    /// The point's fields.
+    pub fields: PointFields,
+    /// The objective of eq. 7.1 at the optimum.
+    pub objective: f64,
+    /// QP iterations of the last solve.
+    pub iterations: usize,
+    /// The constraints active at the optimum.
+    pub active: Vec<ConstraintKind>,
+    /// Their Kuhn-Tucker multipliers, in the same order.
+    pub multipliers: Vec<f64>,
+}
+
+impl PointValues {
+    fn new(r: Response, within_thesis_range: bool) -> Self {
+        PointValues {
+            within_thesis_range,
+            spread: spread(&r.evaluation.compression_lb),
+            fields: PointFields::new(&r.reaction_fraction, &r.evaluation),
+            objective: r.objective,
+            iterations: r.iterations,
+            active: r.active,
+            multipliers: r.multipliers,
+        }
+    }
+
+    /// The active constraints in words ([`describe`]).
+    pub fn active_constraints(&self) -> Vec<String> {
+        self.active.iter().map(|&k| describe(k)).collect()
+    }
+}
+
+/// The compression spread C5/C1 - 1 of section 8.5; `None` unless C1 > 0 and the ratio is
+/// finite.
+pub fn spread(compression_lb: &PerLevel<f64>) -> Option<f64> {
+    let (c1, c5) = (compression_lb[Level::L1L2], compression_lb[Level::L5S1]);
+    let s = c5 / c1 - 1.0;
+    (c1 > 0.0 && s.is_finite()).then_some(s)
+}
+
+/// The outcome of one point.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PointOutcome {
+    /// Optimal at the given (fixed) centers of reaction.
+    Optimal(PointValues),
+    /// Equalised: the spread within the protocol's tolerance.
+    Equalised(PointValues),
+    /// No center of reaction gave the spread; the values at the closest scan point.
+    NotEqualised(PointValues),
+    /// No activities satisfy the constraints (T_LIM too low for the load).
+    Infeasible {
+        /// Which constraints cannot hold together.
+        error: String,
+    },
+    /// The point has no answer (a vanishing ligament lever arm, a posture appendix A cannot
+    /// place, a QP that did not finish).
+    Failed {
+        /// Why.
+        error: String,
+    },
+}
+
+/// An outcome's name, as output files write it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PointStatus {
+    /// [`PointOutcome::Optimal`].
+    Optimal,
+    /// [`PointOutcome::Equalised`].
+    Equalised,
+    /// [`PointOutcome::NotEqualised`].
+    NotEqualised,
+    /// [`PointOutcome::Infeasible`].
+    Infeasible,
+    /// [`PointOutcome::Failed`].
+    Failed,
+}
+
+impl PointStatus {
+    /// Every status, in output order.
+    pub const ALL: [PointStatus; 5] = [
+        PointStatus::Optimal,
+        PointStatus::Equalised,
+        PointStatus::NotEqualised,
+        PointStatus::Infeasible,
+        PointStatus::Failed,
+    ];
+
+    /// The name in output files: `optimal`, `equalised`, `not_equalised`, `infeasible`,
+    /// `failed`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PointStatus::Optimal => "optimal",
+            PointStatus::Equalised => "equalised",
+            PointStatus::NotEqualised => "not_equalised",
+            PointStatus::Infeasible => "infeasible",
+            PointStatus::Failed => "failed",
+        }
+    }
+}
+
+impl PointOutcome {
+    /// The outcome's status.
+    pub fn status(&self) -> PointStatus {
+        match self {
+            PointOutcome::Optimal(_) => PointStatus::Optimal,
+            PointOutcome::Equalised(_) => PointStatus::Equalised,
+            PointOutcome::NotEqualised(_) => PointStatus::NotEqualised,
+            PointOutcome::Infeasible { .. } => PointStatus::Infeasible,
+            PointOutcome::Failed { .. } => PointStatus::Failed,
+        }
+    }
+
+    /// The computed values, if any.
+    pub fn values(&self) -> Option<&PointValues> {
+        match self {
+            PointOutcome::Optimal(v)
+            | PointOutcome::Equalised(v)
+            | PointOutcome::NotEqualised(v) => Some(v),
+            PointOutcome::Infeasible { .. } | PointOutcome::Failed { .. } => None,
+        }
+    }
+
+    /// The error message, if the point has no values.
+    pub fn error(&self) -> Option<&str> {
+        match self {
+            PointOutcome::Infeasible { error } | PointOutcome::Failed { error } => Some(error),
+            _ => None,
+        }
+    }
+
+    fn failure(e: &ScenarioError) -> Self {
+        match e {
+            ScenarioError::Infeasible { .. } => PointOutcome::Infeasible {
+                error: e.to_string(),
+            },
+            _ => PointOutcome::Failed {
+                error: e.to_string(),
+            },
+        }
+    }
+}
+
+/// One computed point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointResult {
+    /// What the point computed.
+    pub outcome: PointOutcome,
+    /// QP solves spent on the point.
+    pub qp_solves: usize,
+    /// Whether an equalised point came from the neighbour start (false: from [`equalise`],
+    /// and always false for fixed centers of reaction).
+    pub from_neighbour: bool,
+}
+
+impl PointResult {
+    /// The outcome's status.
+    pub fn status(&self) -> PointStatus {
+        self.outcome.status()
+    }
+
+    /// The computed values, if any.
+    pub fn values(&self) -> Option<&PointValues> {
+        self.outcome.values()
+    }
+
+    /// Whether the centers of reaction equalise compression (true for fixed fractions, which
+    /// are not searched; false for a point without values).
+    pub fn equalised(&self) -> bool {
+        matches!(
+            self.outcome,
+            PointOutcome::Optimal(_) | PointOutcome::Equalised(_)
+        )
+    }
+}
+
+/// Computes points one after another: each QP warm-started from the previous point's working
+/// set, and with [`Start::Neighbour`] each root search started from the previous equalised
+/// point's L1/L2 center. The results depend on the order of the points (a solve's last
+/// digits can depend on the warm start), never on anything else.
+#[derive(Debug)]
+pub struct PointSolver {
+    responder: Responder,
+    start: Start,
+    guess: Option<Guess>,
+}
+
+impl PointSolver {
+    /// A solver with a fresh QP workspace.
+    pub fn new(start: Start) -> Self {
+        PointSolver {
+            responder: Responder::new(),
+            start,
+            guess: None,
+        }
+    }
+
+    /// QP solves so far.
+    pub fn solves(&self) -> usize {
+        self.responder.solves()
+    }
+
+    /// The point of `case` at a posture prepared for its ALPHA_0 and flexion angle (which the
+    /// caller keeps consistent: a sweep shares one posture between loads). Does not validate
+    /// `case` (see [`LoadCase::validate`]).
+    pub fn solve(&mut self, prepared: &PreparedPosture, case: &LoadCase) -> PointResult {
+        let before = self.responder.solves();
+        let mut from_neighbour = false;
+        let responder = &mut self.responder;
+        let outcome = match &case.reaction {
+            Reaction::Fractions(f) => {
+                match responder.respond(
+                    prepared,
+                    &PerLevel(*f),
+                    case.load,
+                    &case.weights,
+                    case.t_lim,
+                ) {
+                    Ok(r) => PointOutcome::Optimal(PointValues::new(r, f[0].abs() <= THESIS_RANGE)),
+                    Err(e) => PointOutcome::failure(&e),
+                }
+            }
+            Reaction::Equalise(protocol) => {
+                let near = match (self.start, self.guess) {
+                    (Start::Neighbour, Some(g)) => equalise_near(
+                        responder,
+                        prepared,
+                        case.load,
+                        &case.weights,
+                        case.t_lim,
+                        protocol,
+                        g,
+                    ),
+                    _ => None,
+                };
+                let result = match near {
+                    Some(found) => {
+                        from_neighbour = true;
+                        Ok((found.point, found.slope))
+                    }
+                    None => equalise(
+                        responder,
+                        prepared,
+                        case.load,
+                        &case.weights,
+                        case.t_lim,
+                        protocol,
+                    )
+                    .map(|p| (p, None)),
+                };
+                match result {
+                    Ok((p, slope)) => {
+                        let equalised = p.equalised;
+                        let x = p.response.reaction_fraction[Level::L1L2];
+                        let v = PointValues::new(p.response, p.within_thesis_range);
+                        if equalised {
+                            // Keep the slope across a fallback if it is all we know.
+                            let slope = slope.or(self.guess.and_then(|g| g.slope));
+                            self.guess = Some(Guess { x, slope });
+                            PointOutcome::Equalised(v)
+                        } else {
+                            self.guess = None;
+                            PointOutcome::NotEqualised(v)
+                        }
+                    }
+                    Err(e) => {
+                        self.guess = None;
+                        PointOutcome::failure(&e)
+                    }
+                }
+            }
+        };
+        if outcome.values().is_none() {
+            // The warm start of a failed solve is stale.
+            self.responder.reset();
+        }
+        PointResult {
+            outcome,
+            qp_solves: self.responder.solves() - before,
+            from_neighbour,
+        }
+    }
+
+    /// The point of a posture that could not be prepared: a failure of the point, with no QP
+    /// solve; the warm start is dropped, the neighbour's L1/L2 center kept.
+    pub fn unplaced(&mut self, error: &ScenarioError) -> PointResult {
+        self.responder.reset();
+        PointResult {
+            outcome: PointOutcome::failure(error),
+            qp_solves: 0,
+            from_neighbour: false,
+        }
+    }
+
+    /// Prepares the posture of `case` and solves it; a posture that cannot be placed is the
+    /// point's failure ([`PointSolver::unplaced`]).
+    pub fn solve_case(&mut self, subject: &Subject, case: &LoadCase) -> PointResult {
+        match PreparedPosture::new(subject, case.alpha0, case.flexion) {
+            Ok(prepared) => self.solve(&prepared, case),
+            Err(e) => self.unplaced(&e),
+        }
+    }
+}
+
+impl Default for PointSolver {
+    fn default() -> Self {
+        PointSolver::new(Start::FullProtocol)
+    }
+}
+
+/// One point on a subject: validates the case, then solves it with a fresh solver and the
+/// full protocol.
+///
+/// # Errors
+/// [`ScenarioError::Input`] for bad input ([`LoadCase::validate`]); an infeasible point is an
+/// `Ok` [`PointResult`] with [`PointOutcome::Infeasible`].
+pub fn respond(subject: &Subject, case: &LoadCase) -> Result<PointResult, ScenarioError> {
+    case.validate(subject)?;
+    Ok(PointSolver::new(Start::FullProtocol).solve_case(subject, case))
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, reason = "a test fails loudly")]
+mod tests {
+    use super::*;
+
+    fn subject() -> Subject {
+        Subject::from_toml_str(crate::REFERENCE_SUBJECT).unwrap()
+    }
+
+    fn case() -> LoadCase {
+        LoadCase::new(
+            Pounds(100.0),
+            Angle::from_degrees(40.0),
+            Angle::from_degrees(29.0),
+            Weights::new([0.0555, 0.0555, 0.0625, 1.0, 1.0]).unwrap(),
+        )
+    }
+
+    #[test]
+    fn the_spread_needs_a_positive_l1_l2_compression() {
+        assert_eq!(
+            spread(&PerLevel([100.0, 0.0, 0.0, 0.0, 120.0])),
+            Some(120.0 / 100.0 - 1.0)
+        );
+        assert_eq!(spread(&PerLevel([0.0, 0.0, 0.0, 0.0, 120.0])), None);
+        assert_eq!(spread(&PerLevel([-10.0, 0.0, 0.0, 0.0, 120.0])), None);
+    }
+
+    #[test]
+    fn an_infeasible_limit_is_a_result_not_an_error() {
+        // fixtures/invalid/scenario-infeasible-t-lim.toml: 50 lb cannot hold 200 lb erect.
+        let mut c = case();
+        c.load = Pounds(200.0);
+        c.flexion = Angle::from_degrees(0.0);
+        c.t_lim = Some(Pounds(50.0));
+        let p = respond(&subject(), &c).unwrap();
+        assert_eq!(p.status(), PointStatus::Infeasible);
+        assert!(p.outcome.error().unwrap().contains("T_LIM"), "{p:?}");
+        assert!(p.values().is_none());
+    }
+
+    #[test]
+    fn bad_input_is_an_error_naming_the_input() {
+        let mut c = case();
+        c.load = Pounds(-5.0);
+        match respond(&subject(), &c) {
+            Err(ScenarioError::Input { input, problem }) => {
+                assert_eq!(input, Input::Loads);
+                assert!(problem.contains("-5"), "{problem}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let mut c = case();
+        c.flexion = Angle::from_degrees(100.0);
+        assert!(matches!(
+            respond(&subject(), &c),
+            Err(ScenarioError::Input {
+                input: Input::Angles,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn a_fixed_point_is_the_responders_optimum() {
+        let s = subject();
+        let c = case();
+        let p = respond(&s, &c).unwrap();
+        let prepared = PreparedPosture::new(&s, c.alpha0, c.flexion).unwrap();
+        let r = Responder::new()
+            .respond(&prepared, &PerLevel([0.0; 5]), c.load, &c.weights, None)
+            .unwrap();
+        let v = p.values().unwrap();
+        assert_eq!(p.status(), PointStatus::Optimal);
+        assert_eq!(
+            v.fields,
+            PointFields::new(&r.reaction_fraction, &r.evaluation)
+        );
+        assert_eq!((v.objective, v.iterations), (r.objective, r.iterations));
+        assert_eq!(p.qp_solves, 1);
+    }
+}
