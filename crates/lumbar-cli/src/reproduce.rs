@@ -59,9 +59,9 @@ pub(crate) fn table_text(t: &Table) -> String {
             r.p2,
             r.p3,
             r.alpha0_deg,
-            col(o.c5_lb, th.c5_lb, 0),
-            col(o.l5_inlb, th.l5_inlb, 0),
-            col(o.m5_inlb, th.m5_inlb, 0),
+            col(o.compression_l5s1_lb, th.compression_l5s1_lb, 0),
+            col(o.ligament_moment_l5s1_inlb, th.ligament_moment_l5s1_inlb, 0),
+            col(o.muscle_moment_l5s1_inlb, th.muscle_moment_l5s1_inlb, 0),
             col(o.max_activity_psi, th.max_activity_psi, 1).replacen("  ", "", 1),
             r.points.len(),
             if out > 0 {
@@ -356,17 +356,17 @@ pub(crate) fn table_plots(t: &Table) -> Result<Vec<(&'static str, String)>, Stri
         (
             "table_8_1_c5.svg",
             "C5, the largest compression at L5/S1 (lb)",
-            |r| r.c5_lb,
+            |r| r.compression_l5s1_lb,
         ),
         (
             "table_8_1_l5.svg",
             "L5, the largest ligament moment at L5/S1 (in-lb)",
-            |r| r.l5_inlb,
+            |r| r.ligament_moment_l5s1_inlb,
         ),
         (
             "table_8_1_m5.svg",
             "M5, the largest muscle moment at L5/S1 (in-lb)",
-            |r| r.m5_inlb,
+            |r| r.muscle_moment_l5s1_inlb,
         ),
         (
             "table_8_1_activity.svg",

@@ -36,15 +36,15 @@ fn markdown(t: &Table) {
             } else {
                 "prediction"
             },
-            o.c5_lb,
-            h.c5_lb,
-            pct(o.c5_lb, h.c5_lb),
-            o.l5_inlb,
-            h.l5_inlb,
-            pct(o.l5_inlb, h.l5_inlb),
-            o.m5_inlb,
-            h.m5_inlb,
-            pct(o.m5_inlb, h.m5_inlb),
+            o.compression_l5s1_lb,
+            h.compression_l5s1_lb,
+            pct(o.compression_l5s1_lb, h.compression_l5s1_lb),
+            o.ligament_moment_l5s1_inlb,
+            h.ligament_moment_l5s1_inlb,
+            pct(o.ligament_moment_l5s1_inlb, h.ligament_moment_l5s1_inlb),
+            o.muscle_moment_l5s1_inlb,
+            h.muscle_moment_l5s1_inlb,
+            pct(o.muscle_moment_l5s1_inlb, h.muscle_moment_l5s1_inlb),
             o.max_activity_psi,
             h.max_activity_psi,
             pct(o.max_activity_psi, h.max_activity_psi),
@@ -116,8 +116,8 @@ fn main() {
                 argmax(&|p| -p.values().unwrap().fields.muscle_moment_inlb[4]),
                 top.flexion_deg,
                 MuscleGroup::ALL[g],
-                eq.m5_inlb / eq.max_activity_psi,
-                r.thesis.m5_inlb / r.thesis.max_activity_psi,
+                eq.muscle_moment_l5s1_inlb / eq.max_activity_psi,
+                r.thesis.muscle_moment_l5s1_inlb / r.thesis.max_activity_psi,
                 r.points
                     .iter()
                     .filter(|p| !p.equalised())

@@ -572,9 +572,15 @@ pub fn row_residual(
         weight_lb: row.weight_lb,
         calibration: is_calibration_row(row.weight_lb),
         relative_error: [
-            rel(ours.c5_lb, r.thesis.c5_lb),
-            rel(ours.l5_inlb, r.thesis.l5_inlb),
-            rel(ours.m5_inlb, r.thesis.m5_inlb),
+            rel(ours.compression_l5s1_lb, r.thesis.compression_l5s1_lb),
+            rel(
+                ours.ligament_moment_l5s1_inlb,
+                r.thesis.ligament_moment_l5s1_inlb,
+            ),
+            rel(
+                ours.muscle_moment_l5s1_inlb,
+                r.thesis.muscle_moment_l5s1_inlb,
+            ),
             rel(ours.max_activity_psi, r.thesis.max_activity_psi),
         ],
         equalised_points: r.points.iter().filter(|p| p.result.equalised()).count(),
@@ -941,9 +947,21 @@ impl fmt::Display for CalibrationReport {
                 } else {
                     "prediction"
                 },
-                cell(r.ours.c5_lb, r.thesis.c5_lb, r.relative_error[0]),
-                cell(r.ours.l5_inlb, r.thesis.l5_inlb, r.relative_error[1]),
-                cell(r.ours.m5_inlb, r.thesis.m5_inlb, r.relative_error[2]),
+                cell(
+                    r.ours.compression_l5s1_lb,
+                    r.thesis.compression_l5s1_lb,
+                    r.relative_error[0]
+                ),
+                cell(
+                    r.ours.ligament_moment_l5s1_inlb,
+                    r.thesis.ligament_moment_l5s1_inlb,
+                    r.relative_error[1]
+                ),
+                cell(
+                    r.ours.muscle_moment_l5s1_inlb,
+                    r.thesis.muscle_moment_l5s1_inlb,
+                    r.relative_error[2]
+                ),
                 format!(
                     "{:.1}/{:.1} {:+.0}%",
                     r.ours.max_activity_psi,

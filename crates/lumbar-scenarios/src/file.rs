@@ -260,20 +260,14 @@ impl Scenario {
 /// `fixtures/scenarios/*.toml`).
 pub mod builtin {
     /// Figure 8.4a.
-    pub const FIG_8_4A: &str = include_str!(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/scenarios/fig-8-4a.toml"
-    ));
+    pub const FIG_8_4A: &str =
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/fig-8-4a.toml"));
     /// Figure 8.4b.
-    pub const FIG_8_4B: &str = include_str!(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/scenarios/fig-8-4b.toml"
-    ));
+    pub const FIG_8_4B: &str =
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/fig-8-4b.toml"));
     /// Figure 8.5.
-    pub const FIG_8_5: &str = include_str!(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/scenarios/fig-8-5.toml"
-    ));
+    pub const FIG_8_5: &str =
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/fig-8-5.toml"));
 }
 
 #[cfg(test)]

@@ -22,8 +22,13 @@ pub mod table_8_1;
 
 pub use error::{Input, ProtocolError, ScenarioError, ScenarioFileError, SweepError};
 
-/// The reference subject, `fixtures/subjects/reference.toml`, built into the library.
-pub const REFERENCE_SUBJECT: &str = include_str!(concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../fixtures/subjects/reference.toml"
-));
+/// The reference subject, `fixtures/subjects/reference.toml` (the crate's
+/// `data/reference.toml` links to it, so that the crate packages), built into the library.
+pub const REFERENCE_SUBJECT: &str =
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/reference.toml"));
+
+/// The reference subject ([`REFERENCE_SUBJECT`]), parsed and validated.
+pub fn reference_subject() -> lumbar_anatomy::Subject {
+    lumbar_anatomy::Subject::from_toml_str(REFERENCE_SUBJECT)
+        .unwrap_or_else(|e| unreachable!("the built-in reference subject is valid: {e}"))
+}

@@ -13,10 +13,8 @@ use crate::point::{LoadCase, PointResult, PointSolver, PointValues, Start};
 use crate::scenario::ValuesJson;
 
 /// The thesis's Table 8.1, transcribed in `fixtures/thesis/table_8_1.toml`.
-pub const THESIS_TABLE_8_1: &str = include_str!(concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../fixtures/thesis/table_8_1.toml"
-));
+pub const THESIS_TABLE_8_1: &str =
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/data/table_8_1.toml"));
 
 /// The flexion angles of the table, degrees (figure 5.20's eight images).
 pub const FLEXION_DEG: [f64; 8] = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0];
@@ -24,12 +22,17 @@ pub const FLEXION_DEG: [f64; 8] = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0
 /// The published results of one row (maxima over the angles).
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RowResults {
-    /// C5, the largest compression at L5/S1, lb.
-    pub c5_lb: f64,
-    /// L5, the largest ligament moment at L5/S1 (extension, as a magnitude), in·lb.
-    pub l5_inlb: f64,
-    /// M5, the largest muscle moment at L5/S1 (extension, as a magnitude), in·lb.
-    pub m5_inlb: f64,
+    /// The thesis's C5: the largest compression at L5/S1, lb (JSON `compression_l5s1_lb`).
+    #[serde(rename = "c5_lb")]
+    pub compression_l5s1_lb: f64,
+    /// The thesis's L5: the largest ligament moment at L5/S1 (extension, as a magnitude),
+    /// in·lb (JSON `ligament_moment_l5s1_inlb`).
+    #[serde(rename = "l5_inlb")]
+    pub ligament_moment_l5s1_inlb: f64,
+    /// The thesis's M5: the largest muscle moment at L5/S1 (extension, as a magnitude), in·lb
+    /// (JSON `muscle_moment_l5s1_inlb`).
+    #[serde(rename = "m5_inlb")]
+    pub muscle_moment_l5s1_inlb: f64,
     /// The largest group activity, psi.
     pub max_activity_psi: f64,
 }
@@ -48,12 +51,15 @@ pub struct ThesisRow {
     pub p3: f64,
     /// ALPHA_0, degrees.
     pub alpha0_deg: f64,
-    /// Published C5, lb.
-    pub c5_lb: f64,
-    /// Published L5, in·lb.
-    pub l5_inlb: f64,
-    /// Published M5, in·lb.
-    pub m5_inlb: f64,
+    /// Published C5, the largest L5/S1 compression, lb (`compression_l5s1_lb` in the transcription).
+    #[serde(rename = "c5_lb")]
+    pub compression_l5s1_lb: f64,
+    /// Published L5, the largest L5/S1 ligament moment, in·lb (`ligament_moment_l5s1_inlb`).
+    #[serde(rename = "l5_inlb")]
+    pub ligament_moment_l5s1_inlb: f64,
+    /// Published M5, the largest L5/S1 muscle moment, in·lb (`muscle_moment_l5s1_inlb`).
+    #[serde(rename = "m5_inlb")]
+    pub muscle_moment_l5s1_inlb: f64,
     /// Published maximum activity, psi.
     pub max_activity_psi: f64,
 }
@@ -62,9 +68,9 @@ impl ThesisRow {
     /// The published results.
     pub fn results(&self) -> RowResults {
         RowResults {
-            c5_lb: self.c5_lb,
-            l5_inlb: self.l5_inlb,
-            m5_inlb: self.m5_inlb,
+            compression_l5s1_lb: self.compression_l5s1_lb,
+            ligament_moment_l5s1_inlb: self.ligament_moment_l5s1_inlb,
+            muscle_moment_l5s1_inlb: self.muscle_moment_l5s1_inlb,
             max_activity_psi: self.max_activity_psi,
         }
     }
@@ -192,9 +198,9 @@ fn maxima<'a>(values: impl Iterator<Item = &'a PointValues> + Clone) -> RowResul
         |f: &dyn Fn(&PointValues) -> f64| values.clone().map(f).fold(f64::NEG_INFINITY, f64::max);
     let l5 = Level::L5S1.index();
     RowResults {
-        c5_lb: max(&|v| v.fields.compression_lb[l5]),
-        l5_inlb: max(&|v| -v.fields.ligament_moment_inlb[l5]),
-        m5_inlb: max(&|v| -v.fields.muscle_moment_inlb[l5]),
+        compression_l5s1_lb: max(&|v| v.fields.compression_lb[l5]),
+        ligament_moment_l5s1_inlb: max(&|v| -v.fields.ligament_moment_inlb[l5]),
+        muscle_moment_l5s1_inlb: max(&|v| -v.fields.muscle_moment_inlb[l5]),
         max_activity_psi: max(&|v| {
             v.fields
                 .activity_psi

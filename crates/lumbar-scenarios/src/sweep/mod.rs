@@ -5,7 +5,7 @@
 //! The grid runs in parallel with rayon, one load row per task: a row is a march along the
 //! angle axis with one [`PointSolver`](crate::point::PointSolver), each QP warm-started from the previous point's working
 //! set and, when equalising, each root search started from the previous point's L1/L2 center
-//! ([`Start::Neighbour`](crate::point::Start::Neighbour)). A row depends on nothing but its load, so the result, in load-major
+//! ([`Start::Neighbour`]). A row depends on nothing but its load, so the result, in load-major
 //! order, is the same whatever the number of threads (the caller chooses the pool with
 //! `rayon::ThreadPool::install`).
 //!

@@ -101,9 +101,9 @@ impl Column {
 
     fn of(self, r: &RowResults) -> f64 {
         match self {
-            Column::C5 => r.c5_lb,
-            Column::L5 => r.l5_inlb,
-            Column::M5 => r.m5_inlb,
+            Column::C5 => r.compression_l5s1_lb,
+            Column::L5 => r.ligament_moment_l5s1_inlb,
+            Column::M5 => r.muscle_moment_l5s1_inlb,
             Column::Act => r.max_activity_psi,
         }
     }

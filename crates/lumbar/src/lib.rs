@@ -1,0 +1,53 @@
+//! lumbar: the muscular response of the lumbar spine in a sagittal-plane dead lift (the
+//! thesis's model), as one dependency. A subject (anatomy), a load, a flexion angle, ALPHA_0,
+//! the weights P1..P5 of eq. 7.1, an optional ligament limit T_LIM and the centers of reaction
+//! (fixed, or equalised by the Table 8.1 protocol) give the optimal muscle-group activities
+//! and the shear, compression, ligament tension and moments at each of the five levels.
+//! Units: lb, in, psi, in·lb; degrees at I/O, [`Angle`](geom::Angle) inside.
+//!
+//! One equalised point:
+//!
+//! ```
+//! use lumbar::prelude::*;
+//!
+//! let subject = lumbar::reference_subject();
+//! let weights = Weights::new([0.0555, 0.0555, 0.0625, 1.0, 1.0])?;
+//! let case = LoadCase::new(Pounds(100.0), Angle::from_degrees(40.0), Angle::from_degrees(29.0), weights)
+//!     .equalised(Equalisation::within_disc());
+//! let point = lumbar::respond(&subject, &case)?;
+//! let v = point.values().expect("the point is solved");
+//! println!("{:?}: L5/S1 compression {:.0} lb", point.status(), v.fields.compression_lb[4]);
+//! assert_eq!(point.status(), PointStatus::Equalised);
+//! # Ok::<(), lumbar::Error>(())
+//! ```
+//!
+//! The layers, top to bottom (docs/ARCHITECTURE.md): [`geom`] (points, angles, units),
+//! [`anatomy`] (the subject and its file format), [`kinematics`] (the posture at a flexion
+//! angle, appendix A), [`statics`] (the system matrices and the objective, chapter 7), [`qp`]
+//! (the active-set QP solver, appendix D), [`scenarios`] (the point pipeline, Table 8.1, the
+//! figures, scenario files, sweeps and the calibration). A point that cannot carry its load is
+//! a [`PointOutcome`](prelude::PointOutcome), not an error; [`Error`] is bad input.
+
+pub use lumbar_anatomy as anatomy;
+pub use lumbar_geom as geom;
+pub use lumbar_kinematics as kinematics;
+pub use lumbar_qp as qp;
+pub use lumbar_scenarios as scenarios;
+pub use lumbar_statics as statics;
+
+pub use lumbar_scenarios::ScenarioError as Error;
+pub use lumbar_scenarios::point::respond;
+pub use lumbar_scenarios::reference_subject;
+
+/// The names a user of one point, a table or a sweep needs, in one `use`.
+pub mod prelude {
+    pub use lumbar_anatomy::{Level, MuscleGroup, PerGroup, PerLevel, Subject};
+    pub use lumbar_geom::{Angle, InchPounds, Inches, Pounds, Psi};
+    pub use lumbar_scenarios::equalise::Equalisation;
+    pub use lumbar_scenarios::file::{Reaction, Scenario};
+    pub use lumbar_scenarios::point::{
+        LoadCase, PointOutcome, PointResult, PointSolver, PointStatus, PointValues, Start,
+    };
+    pub use lumbar_scenarios::response::PointFields;
+    pub use lumbar_statics::Weights;
+}
