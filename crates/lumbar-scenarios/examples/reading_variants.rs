@@ -53,11 +53,15 @@ fn main() {
                     "{:>4} lb {:>3} eq {:<5} f1 {:+.2} K {:?} LM5 {:.0} RM5 {:.0}",
                     r.weight_lb,
                     p.flexion_deg,
-                    p.equalised,
-                    p.fields.reaction_fraction[0],
-                    p.fields.activity_psi.map(|k| (k * 10.0).round() / 10.0),
-                    p.fields.ligament_moment_inlb[4],
-                    p.fields.muscle_moment_inlb[4]
+                    p.equalised(),
+                    p.values().unwrap().fields.reaction_fraction[0],
+                    p.values()
+                        .unwrap()
+                        .fields
+                        .activity_psi
+                        .map(|k| (k * 10.0).round() / 10.0),
+                    p.values().unwrap().fields.ligament_moment_inlb[4],
+                    p.values().unwrap().fields.muscle_moment_inlb[4]
                 );
             }
         }
@@ -69,11 +73,11 @@ fn main() {
             "{:>4} lb {:<4} C5 {:>5.0} ({:+4.0}%) L5 {:>5.0} ({:+4.0}%) M5 {:>5.0} ({:+4.0}%) act {:>6.1} ({:+4.0}%) eq {} max|f1| {:.2}",
             r.weight_lb,
             if r.calibration { "cal" } else { "pred" },
-            r.ours.c5_lb,
+            r.ours.compression_l5s1_lb,
             100.0 * r.relative_error[0],
-            r.ours.l5_inlb,
+            r.ours.ligament_moment_l5s1_inlb,
             100.0 * r.relative_error[1],
-            r.ours.m5_inlb,
+            r.ours.muscle_moment_l5s1_inlb,
             100.0 * r.relative_error[2],
             r.ours.max_activity_psi,
             100.0 * r.relative_error[3],

@@ -14,12 +14,12 @@ fn main() {
             "{:>5} lb a0 {:>5}: C5 {:>7.0} ({:>5.0})  L5 {:>7.0} ({:>5.0})  M5 {:>7.0} ({:>5.0})  act {:>6.1} ({:>5.1})  eq {}",
             r.weight_lb,
             r.alpha0_deg,
-            r.results.c5_lb,
-            r.thesis.c5_lb,
-            r.results.l5_inlb,
-            r.thesis.l5_inlb,
-            r.results.m5_inlb,
-            r.thesis.m5_inlb,
+            r.results.compression_l5s1_lb,
+            r.thesis.compression_l5s1_lb,
+            r.results.ligament_moment_l5s1_inlb,
+            r.thesis.ligament_moment_l5s1_inlb,
+            r.results.muscle_moment_l5s1_inlb,
+            r.thesis.muscle_moment_l5s1_inlb,
             r.results.max_activity_psi,
             r.thesis.max_activity_psi,
             r.all_equalised
@@ -28,14 +28,18 @@ fn main() {
             println!(
                 "    {:>4} eq {} f1 {:+.3} spread {:.4} K {:?} C {:?} LM5 {:.0} RM5 {:.0} solves {}",
                 p.flexion_deg,
-                p.equalised,
-                p.fields.reaction_fraction[0],
-                p.spread,
-                p.fields.activity_psi.map(|k| (k * 10.0).round() / 10.0),
-                p.fields.compression_lb.map(|c| c.round()),
-                p.fields.ligament_moment_inlb[4],
-                p.fields.muscle_moment_inlb[4],
-                p.qp_solves
+                p.equalised(),
+                p.values().unwrap().fields.reaction_fraction[0],
+                p.values().unwrap().spread.unwrap(),
+                p.values()
+                    .unwrap()
+                    .fields
+                    .activity_psi
+                    .map(|k| (k * 10.0).round() / 10.0),
+                p.values().unwrap().fields.compression_lb.map(|c| c.round()),
+                p.values().unwrap().fields.ligament_moment_inlb[4],
+                p.values().unwrap().fields.muscle_moment_inlb[4],
+                p.result.qp_solves
             );
         }
     }
