@@ -131,12 +131,76 @@ pub fn describe(kind: ConstraintKind) -> String {
     }
 }
 
+fn solver_error(e: lumbar_qp::QpError) -> ScenarioError {
+    ScenarioError::Solver {
+        reason: e.to_string(),
+    }
+}
+
+/// The numbers of one response QP: the objective (eq. 7.2) and the tension rows (5, or 10
+/// with T_LIM) gathered row-major on the stack, so that the QP reads views of them.
+struct QpData {
+    objective: lumbar_statics::Objective,
+    rows: Vec<Constraint>,
+    matrix: [f64; 10 * 7],
+    lower: [f64; 10],
+    m: usize,
+}
+
+impl QpData {
+    fn new(
+        system: &SystemMatrices,
+        weights: &Weights,
+        t_lim: Option<Pounds>,
+    ) -> Result<Self, ScenarioError> {
+        let objective = system.objective(weights);
+        let rows = system.constraints(t_lim)?;
+        let mut matrix = [0.0; 10 * 7];
+        let mut lower = [0.0; 10];
+        let mut m = 0;
+        for c in rows
+            .iter()
+            .filter(|c| !matches!(c.kind, ConstraintKind::ActivityNonNegative { .. }))
+        {
+            matrix[7 * m..7 * m + 7].copy_from_slice(&c.row);
+            lower[m] = c.lower;
+            m += 1;
+        }
+        Ok(QpData {
+            objective,
+            rows,
+            matrix,
+            lower,
+            m,
+        })
+    }
+
+    /// G, c, the tension rows and their lower sides as the QP crate's views.
+    fn views(
+        &self,
+    ) -> (
+        MatRef<'_, f64>,
+        ColRef<'_, f64>,
+        MatRef<'_, f64>,
+        ColRef<'_, f64>,
+    ) {
+        (
+            MatRef::from_row_major_slice(self.objective.hessian.as_flattened(), 7, 7),
+            ColRef::from_slice(&self.objective.linear),
+            MatRef::from_row_major_slice(&self.matrix[..7 * self.m], self.m, 7),
+            ColRef::from_slice(&self.lower[..self.m]),
+        )
+    }
+}
+
 /// Solves response problems, reusing its QP workspace and warm-starting each solve from the
 /// previous working set (a sweep over angles or a root-finding loop is a sequence of nearby
 /// problems).
 #[derive(Debug)]
 pub struct Responder {
     qp: ActiveSetSolver,
+    /// The last QP, updated in place for the next system.
+    problem: Option<Problem>,
     working_set: Vec<ConstraintId>,
     solves: usize,
 }
@@ -153,6 +217,7 @@ impl Responder {
         Responder {
             qp: ActiveSetSolver::new(Settings::default())
                 .unwrap_or_else(|_| unreachable!("the default settings validate")),
+            problem: None,
             working_set: Vec::new(),
             solves: 0,
         }
@@ -175,34 +240,41 @@ impl Responder {
         weights: &Weights,
         t_lim: Option<Pounds>,
     ) -> Result<(Problem, Vec<Constraint>), ScenarioError> {
-        let objective = system.objective(weights);
-        let rows = system.constraints(t_lim)?;
-        // The tension rows (5, or 10 with T_LIM) gathered row-major on the stack: the QP
-        // reads views of them, so nothing is allocated here but the problem itself.
-        let mut matrix = [0.0; 10 * 7];
-        let mut lower = [0.0; 10];
-        let mut m = 0;
-        for c in rows
-            .iter()
-            .filter(|c| !matches!(c.kind, ConstraintKind::ActivityNonNegative { .. }))
-        {
-            matrix[7 * m..7 * m + 7].copy_from_slice(&c.row);
-            lower[m] = c.lower;
-            m += 1;
-        }
-        let hessian = MatRef::from_row_major_slice(objective.hessian.as_flattened(), 7, 7);
-        let linear = ColRef::from_slice(&objective.linear);
-        let matrix = MatRef::from_row_major_slice(&matrix[..7 * m], m, 7);
-        let lower = ColRef::from_slice(&lower[..m]);
-        let solver_error = |e: lumbar_qp::QpError| ScenarioError::Solver {
-            reason: e.to_string(),
-        };
+        let data = QpData::new(system, weights, t_lim)?;
+        let (hessian, linear, matrix, lower) = data.views();
         let problem = Problem::new(hessian, linear)
-            .and_then(|p| p.with_constant(objective.constant))
+            .and_then(|p| p.with_constant(data.objective.constant))
             .and_then(|p| p.with_bounds(&[0.0; 7], &[f64::INFINITY; 7]))
             .and_then(|p| p.with_inequalities(matrix, lower))
             .map_err(solver_error)?;
-        Ok((problem, rows))
+        Ok((problem, data.rows))
+    }
+
+    /// This system's QP in `slot`: updated in place (nothing allocated) once there is one,
+    /// built by `Responder::problem` the first time; the same numbers either way.
+    fn update_problem<'a>(
+        slot: &'a mut Option<Problem>,
+        system: &SystemMatrices,
+        weights: &Weights,
+        t_lim: Option<Pounds>,
+    ) -> Result<(&'a Problem, Vec<Constraint>), ScenarioError> {
+        match slot {
+            Some(problem) => {
+                let data = QpData::new(system, weights, t_lim)?;
+                let (hessian, _, matrix, lower) = data.views();
+                problem
+                    .set_hessian(hessian)
+                    .and_then(|()| problem.set_linear(&data.objective.linear))
+                    .and_then(|()| problem.set_constant(data.objective.constant))
+                    .and_then(|()| problem.set_inequalities(matrix, lower))
+                    .map_err(solver_error)?;
+                Ok((problem, data.rows))
+            }
+            None => {
+                let (problem, rows) = Self::problem(system, weights, t_lim)?;
+                Ok((slot.insert(problem), rows))
+            }
+        }
     }
 
     /// The optimal activities for this system (eqs. 7.1-7.5); `reaction_fraction` is the
@@ -214,13 +286,13 @@ impl Responder {
         weights: &Weights,
         t_lim: Option<Pounds>,
     ) -> Result<Response, ScenarioError> {
-        let (problem, rows) = Self::problem(system, weights, t_lim)?;
+        let (problem, rows) = Self::update_problem(&mut self.problem, system, weights, t_lim)?;
         self.working_set.retain(|&id| problem.has_constraint(id));
         let warm = std::mem::take(&mut self.working_set);
         self.solves += 1;
         let status = self
             .qp
-            .solve_from(&problem, &warm)
+            .solve_from(problem, &warm)
             .map_err(|e| ScenarioError::Solver {
                 reason: e.to_string(),
             })?;
