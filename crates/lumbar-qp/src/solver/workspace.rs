@@ -162,14 +162,18 @@ pub(super) struct Kept {
 }
 
 impl Workspace {
+    /// Sizes every buffer for `pb`'s shape; a solve of a problem no larger than the largest
+    /// seen allocates nothing.
     pub(super) fn size_for(&mut self, pb: &Problem) {
         let (n, me, mi) = (pb.n(), pb.n_equalities(), pb.n_inequalities());
         let m = me + mi + 2 * n + 1;
         let n1 = n + 1;
-        if (n, me, mi) != (self.n, self.me, self.mi) {
-            self.cache.chol_ok = false;
-            self.cache.factor_ok = false;
+        if (n, me, mi) == (self.n, self.me, self.mi) && self.fac.pos.len() == m {
+            // every size below is a function of (n, me, mi), set by the last call
+            return;
         }
+        self.cache.chol_ok = false;
+        self.cache.factor_ok = false;
         self.n = n;
         self.me = me;
         self.mi = mi;
