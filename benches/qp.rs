@@ -159,7 +159,7 @@ const WALK_LOADS_LB: [f64; 4] = [400.0, 100.0, 25.0, 0.0];
 /// The reference subject, a Table 8.1 row's weights, and its ALPHA_0.
 fn table_row(load_lb: f64) -> (Subject, Weights, Angle) {
     let subject = Subject::from_toml_str(REFERENCE_SUBJECT).unwrap();
-    let (rows, p4, p5) = table_8_1::thesis_rows();
+    let table_8_1::ThesisTable81 { rows, p4, p5 } = table_8_1::thesis_rows();
     let row = rows.iter().find(|r| r.weight_lb == load_lb).unwrap();
     let weights = Weights::new([row.p1, row.p2, row.p3, p4, p5]).unwrap();
     (subject, weights, Angle::from_degrees(row.alpha0_deg))

@@ -16,7 +16,7 @@ use lumbar_scenarios::calibrate::{
     CALIBRATED_VALUES, PARAMETERS, apply_unchecked, equalised_results,
 };
 use lumbar_scenarios::equalise::Equalisation;
-use lumbar_scenarios::response::Responder;
+use lumbar_scenarios::point::PointSolver;
 use lumbar_scenarios::table_8_1::{RowResults, run_row, thesis_rows};
 
 const MM_PER_IN: f64 = 25.4;
@@ -38,7 +38,7 @@ fn lever_arm_mm(s: &Subject, level: Level) -> f64 {
 }
 
 fn share(r: &RowResults) -> f64 {
-    r.l5_inlb / (r.l5_inlb + r.m5_inlb)
+    r.ligament_moment_l5s1_inlb / (r.ligament_moment_l5s1_inlb + r.muscle_moment_l5s1_inlb)
 }
 
 fn main() {
@@ -59,11 +59,11 @@ fn main() {
         index("spinous_tip_offset_mm"),
         index("midline_sacral_point_posterior_mm"),
     );
-    let (rows, p4, p5) = thesis_rows();
+    let lumbar_scenarios::table_8_1::ThesisTable81 { rows, p4, p5 } = thesis_rows();
     let pick = |w: f64| rows.iter().find(|r| r.weight_lb == w).unwrap();
     let (heavy, light) = (pick(400.0), pick(0.0));
     let protocol = Equalisation::within_disc();
-    let mut responder = Responder::new();
+    let mut responder = PointSolver::default();
     println!(
         "| shift (mm) | tips behind MF insertions (mm) | sacral point posterior (mm) | ligament lever arm at L5/S1, erect (mm) | at L1/L2 (mm) | share 400 lb (thesis {:.0}%) | share 0 lb (thesis {:.0}%) | 400 lb C5 / L5 / M5 / Act error |",
         100.0 * share(&heavy.results()),
@@ -87,9 +87,9 @@ fn main() {
             lever_arm_mm(&s, Level::L1L2),
             100.0 * share(&h),
             100.0 * share(&l),
-            e(h.c5_lb, t.c5_lb),
-            e(h.l5_inlb, t.l5_inlb),
-            e(h.m5_inlb, t.m5_inlb),
+            e(h.compression_l5s1_lb, t.compression_l5s1_lb),
+            e(h.ligament_moment_l5s1_inlb, t.ligament_moment_l5s1_inlb),
+            e(h.muscle_moment_l5s1_inlb, t.muscle_moment_l5s1_inlb),
             e(h.max_activity_psi, t.max_activity_psi),
         );
     }

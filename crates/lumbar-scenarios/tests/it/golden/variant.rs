@@ -42,7 +42,7 @@ fn variant_figures() -> &'static [ScenarioRun; 3] {
 }
 
 fn variant_gaps() -> Vec<Gap> {
-    let (thesis, _, _) = thesis_rows();
+    let thesis = thesis_rows().rows;
     gaps(variant_table(), &thesis)
 }
 
@@ -101,7 +101,7 @@ fn entry(g: &Gap, c: Column) -> String {
 }
 
 fn region() -> String {
-    let (thesis, _, _) = thesis_rows();
+    let thesis = thesis_rows().rows;
     let reference = gaps(table(), &thesis);
     let var = variant_gaps();
     let mut s = String::from(
@@ -159,14 +159,15 @@ fn region() -> String {
             let _ = write!(
                 s,
                 " {:.1} / {:.1} |",
-                a.fields.activity_psi[g.index()],
-                b.fields.activity_psi[g.index()]
+                a.values().unwrap().fields.activity_psi[g.index()],
+                b.values().unwrap().fields.activity_psi[g.index()]
             );
         }
         let _ = writeln!(
             s,
             " {:.0} / {:.0} |",
-            a.fields.compression_lb[4], b.fields.compression_lb[4]
+            a.values().unwrap().fields.compression_lb[4],
+            b.values().unwrap().fields.compression_lb[4]
         );
     }
     s.push_str("\n| claim | reference | variant |\n| --- | --- | --- |\n");
