@@ -239,3 +239,33 @@ fn the_geometry_must_place_every_point_and_a_finite_shoulder() {
     let err = PostureTerms::new(&p.placed(&s)).unwrap_err();
     assert!(err.to_string().contains("shoulder.y_in"), "{err}");
 }
+
+/// The smallest lever arm accepted is `MIN_LIGAMENT_LEVER_ARM_IN` itself: strand ML1 made
+/// vertical, and L1/L2's center of reaction exactly 0.001 in beside it (every number exact in
+/// binary), is accepted; a little closer is refused.
+#[test]
+fn a_ligament_lever_arm_of_exactly_the_minimum_is_accepted() {
+    let s = reference();
+    let mut p = erect();
+    let ml1 = &s.ligament().strands[0];
+    let (upper, lower) = (ml1.from.index(), ml1.to.index());
+    assert_eq!(s.point(ml1.from).body, lumbar_anatomy::Body::L1);
+    p.points[upper] = Point2::new(0.0, 10.0);
+    p.points[lower] = Point2::new(0.0, 8.0);
+    let terms = PostureTerms::new(&p.placed(&s)).unwrap();
+    let mut reactions = p.reactions(&s);
+    reactions[Level::L1L2] = Point2::new(lumbar_statics::MIN_LIGAMENT_LEVER_ARM_IN, 9.0);
+    let system = terms.system(&reactions, Pounds(10.0)).unwrap();
+    assert_eq!(
+        system.ligament_lever_arm[Level::L1L2][0],
+        lumbar_statics::MIN_LIGAMENT_LEVER_ARM_IN
+    );
+    reactions[Level::L1L2] = Point2::new(0.000_999, 9.0);
+    assert!(matches!(
+        terms.system(&reactions, Pounds(10.0)),
+        Err(StaticsError::LigamentLeverArm {
+            level: Level::L1L2,
+            ..
+        })
+    ));
+}
