@@ -257,3 +257,97 @@ fn range_limits_are_inclusive() {
     assert!(Subject::from_toml_str(&MINIMAL.replace("area_in2 = 0.9", "area_in2 = 1e-9")).is_ok());
     assert!(Subject::from_toml_str(&MINIMAL.replace("area_in2 = 0.9", "area_in2 = -0.9")).is_err());
 }
+
+/// The minimal subject with the hip joint centre at the file's origin, so that coordinates
+/// are used exactly as written.
+fn at_origin() -> String {
+    let from = "hip_joint_centre = { x_in = -0.8, y_in = -4.2 }";
+    assert!(MINIMAL.contains(from));
+    MINIMAL.replace(from, "hip_joint_centre = { x_in = 0.0, y_in = 0.0 }")
+}
+
+/// Two points closer than `COINCIDENT_IN` coincide; two exactly that far apart do not (every
+/// number below is exact in binary, so the boundary itself is tested).
+#[test]
+fn coincidence_starts_below_coincident_in() {
+    let base = at_origin();
+    let psoas = |x: &str| {
+        base.replace(
+            "name = \"L1_psoas\"\nbody = \"L1\"\nx_in = 0.82\ny_in = 5.44",
+            &format!("name = \"L1_psoas\"\nbody = \"L1\"\nx_in = {x}\ny_in = -3.0"),
+        )
+        .replace(
+            "name = \"pelvic_brim\"\nbody = \"pelvis\"\nx_in = -2.92\ny_in = -3.11",
+            "name = \"pelvic_brim\"\nbody = \"pelvis\"\nx_in = 0.0\ny_in = -3.0",
+        )
+    };
+    assert_ne!(psoas("1e-4"), base);
+    let s = Subject::from_toml_str(&psoas("1e-4")).unwrap();
+    let st = &s.strands()[4];
+    assert_eq!(
+        s.point(st.from).upright.distance(s.point(st.to).upright),
+        1e-4
+    );
+    let err = Subject::from_toml_str(&psoas("0.99e-4")).unwrap_err();
+    assert!(
+        matches!(err, AnatomyError::ZeroLengthStrand { .. }),
+        "{err}"
+    );
+
+    // Neighbouring centres of rotation: L4/L5 straight above L5/S1 (the file's origin).
+    let centre = |y: &str| {
+        base.replace(
+            "center_of_rotation = { x_in = -0.35, y_in = 1.26 }",
+            &format!("center_of_rotation = {{ x_in = 0.0, y_in = {y} }}"),
+        )
+    };
+    assert_ne!(centre("1e-4"), base);
+    let s = Subject::from_toml_str(&centre("1e-4")).unwrap();
+    assert_eq!(
+        s.levels()[Level::L4L5].center_of_rotation,
+        Point2::new(0.0, 1e-4)
+    );
+    let err = Subject::from_toml_str(&centre("0.99e-4")).unwrap_err();
+    assert!(
+        matches!(err, AnatomyError::OutOfRange { .. }) && err.to_string().contains("L4/L5"),
+        "{err}"
+    );
+}
+
+/// A midline strand whose line passes exactly `MIN_LIGAMENT_LEVER_ARM_IN` from its level's
+/// centre is accepted (the statics accepts the same lever arm); a little closer is refused.
+#[test]
+fn a_ligament_lever_arm_of_exactly_the_minimum_is_accepted() {
+    let text = |x: &str| {
+        at_origin()
+            .replace(
+                "center_of_rotation = { x_in = 0.33, y_in = 5.09 }",
+                "center_of_rotation = { x_in = 0.0, y_in = 5.09 }",
+            )
+            .replace(
+                "name = \"L1_tip\"\nbody = \"L1\"\nx_in = 2.47\ny_in = 4.48",
+                &format!("name = \"L1_tip\"\nbody = \"L1\"\nx_in = {x}\ny_in = 6.0"),
+            )
+            .replace(
+                "name = \"L2_tip\"\nbody = \"L2\"\nx_in = 1.99\ny_in = 3.29",
+                &format!("name = \"L2_tip\"\nbody = \"L2\"\nx_in = {x}\ny_in = 4.0"),
+            )
+    };
+    assert_eq!(lumbar_anatomy::MIN_LIGAMENT_LEVER_ARM_IN, 0.001);
+    let s = Subject::from_toml_str(&text("0.001"));
+    assert!(s.is_ok(), "{s:?}");
+    let err = Subject::from_toml_str(&text("0.000999")).unwrap_err();
+    assert!(
+        matches!(err, AnatomyError::LigamentLeverArm { .. }),
+        "{err}"
+    );
+}
+
+/// A strand's line rotation is written only where it is not zero: the minimal subject's one
+/// rotated strand, the fascia's.
+#[test]
+fn only_nonzero_line_rotations_are_written() {
+    let text = minimal().to_toml_string();
+    assert_eq!(text.matches("line_rotation_deg").count(), 1, "{text}");
+    assert!(text.contains("line_rotation_deg = 15.0"), "{text}");
+}
