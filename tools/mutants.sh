@@ -14,7 +14,8 @@
 #
 # Needs `cargo install cargo-mutants --locked`. The builds go to their own target directory
 # (target/mutants/build) so that the dependencies are compiled once, not once per run, and
-# the workspace's own target/ is left alone. They use the dev profile at opt-level 1 without
+# the workspace's own target/ is left alone (MUTANTS_BUILD_DIR chooses another, for a second
+# run at the same time: cargo locks a target directory while it builds). They use the dev profile at opt-level 1 without
 # debug info: the property tests then run several times faster, and debug assertions and
 # overflow checks stay on, so a mutant is caught exactly as in `cargo test`.
 set -euo pipefail
@@ -62,7 +63,7 @@ for c in "${crates[@]}"; do
     start=$(date +%s)
     # cargo-mutants exits 2 when a mutant is missed and 3 when one times out: not an error here.
     set +e
-    CARGO_TARGET_DIR="$out_root/build" CARGO_PROFILE_DEV_OPT_LEVEL=1 CARGO_PROFILE_DEV_DEBUG=0 \
+    CARGO_TARGET_DIR="${MUTANTS_BUILD_DIR:-$out_root/build}" CARGO_PROFILE_DEV_OPT_LEVEL=1 CARGO_PROFILE_DEV_DEBUG=0 \
         cargo mutants -p "$pkg" --test-tool cargo \
         -j "$jobs" --timeout "$timeout" --build-timeout 900 --no-shuffle \
         --output "$out" "${extra[@]}" >"$out/log.txt" 2>&1
