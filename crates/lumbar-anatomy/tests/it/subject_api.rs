@@ -351,3 +351,72 @@ fn only_nonzero_line_rotations_are_written() {
     assert_eq!(text.matches("line_rotation_deg").count(), 1, "{text}");
     assert!(text.contains("line_rotation_deg = 15.0"), "{text}");
 }
+
+/// A draft's coordinates are in the subject's frame wherever its hip joint centre has been
+/// moved to: `set_point` and `scale_lengths` work about the moved hip.
+#[test]
+fn draft_edits_after_moving_the_hip() {
+    let s = minimal();
+    let delta = Vec2::new(0.5, -0.25);
+    let pubis = s.point(s.point_id("pubis").unwrap()).upright;
+    let edited = s
+        .edit(|d| {
+            d.move_hip_joint_centre(delta);
+            assert!(d.set_point("ribs", Point2::new(4.0, 12.0)));
+            assert_eq!(d.point("ribs"), Some(Point2::new(4.0, 12.0)));
+        })
+        .unwrap();
+    near(
+        edited.point(edited.point_id("ribs").unwrap()).upright,
+        4.0,
+        12.0,
+    );
+    near(
+        edited.point(edited.point_id("pubis").unwrap()).upright,
+        pubis.x - 0.5,
+        pubis.y + 0.25,
+    );
+    // Doubling every length about the moved hip doubles each point's position from it.
+    let doubled = s
+        .edit(|d| {
+            d.move_hip_joint_centre(delta);
+            d.scale_lengths(2.0);
+        })
+        .unwrap();
+    near(
+        doubled.point(doubled.point_id("pubis").unwrap()).upright,
+        2.0 * (pubis.x - 0.5),
+        2.0 * (pubis.y + 0.25),
+    );
+    let c5 = s.levels()[Level::L5S1].center_of_rotation;
+    near(
+        doubled.levels()[Level::L5S1].center_of_rotation,
+        2.0 * (c5.x - 0.5),
+        2.0 * (c5.y + 0.25),
+    );
+}
+
+/// Scaling the masses scales the stated body mass with them.
+#[test]
+fn scaling_the_masses_scales_the_stated_body_mass() {
+    let s = minimal();
+    assert_eq!(s.anthropometry().unwrap().body_mass_kg, 77.0);
+    let heavier = s.edit(|d| d.scale_masses(1.25)).unwrap();
+    assert_eq!(heavier.anthropometry().unwrap().body_mass_kg, 96.25);
+    assert!((heavier.masses()[0].weight.0 - 116.125).abs() < 1e-12);
+}
+
+#[test]
+fn area_rules_are_found_by_their_names_only() {
+    use lumbar_anatomy::scale::AreaRule;
+    for (rule, name) in [
+        (AreaRule::BodyMassTwoThirds, "mass^(2/3)"),
+        (AreaRule::StatureSquared, "stature^2"),
+        (AreaRule::Unchanged, "unchanged"),
+    ] {
+        assert_eq!(rule.name(), name);
+        assert_eq!(AreaRule::from_name(name), Some(rule));
+    }
+    assert_eq!(AreaRule::from_name("mass"), None);
+    assert_eq!(AreaRule::from_name(""), None);
+}
