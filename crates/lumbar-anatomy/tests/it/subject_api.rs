@@ -50,6 +50,7 @@ fn accessors_by_hand() {
     assert_eq!(s.strands().len(), 7);
     let names: Vec<&str> = s.muscles().iter().map(|m| m.name.as_str()).collect();
     assert_eq!(names[6], "fascia");
+    assert_eq!(s.strands_with_ids().count(), 7);
     for (i, (id, st)) in s.strands_with_ids().enumerate() {
         assert_eq!(id.index(), i);
         assert_eq!(s.strand(id), st);
@@ -419,4 +420,11 @@ fn area_rules_are_found_by_their_names_only() {
     }
     assert_eq!(AreaRule::from_name("mass"), None);
     assert_eq!(AreaRule::from_name(""), None);
+}
+
+#[test]
+fn a_draft_can_rename_the_subject() {
+    let renamed = minimal().edit(|d| d.set_name("minimal, renamed")).unwrap();
+    assert_eq!(renamed.name(), "minimal, renamed");
+    assert_eq!(renamed.summary().name, "minimal, renamed");
 }
