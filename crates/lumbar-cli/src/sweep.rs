@@ -578,8 +578,6 @@ fn csv_rows(run: &SweepRun) -> Vec<Vec<u8>> {
 pub(crate) const NIOSH_ACTION_LIMIT_N: f64 = 3400.0;
 /// See [`NIOSH_ACTION_LIMIT_N`].
 pub(crate) const NIOSH_MAXIMUM_N: f64 = 6400.0;
-/// Newtons per pound-force (exact, by the definition of the pound and standard gravity).
-pub(crate) const NEWTONS_PER_LBF: f64 = 4.4482216152605;
 
 fn niosh_contours() -> Vec<Contour> {
     [
@@ -588,7 +586,7 @@ fn niosh_contours() -> Vec<Contour> {
     ]
     .into_iter()
     .map(|(n, what)| {
-        let lbf = n / NEWTONS_PER_LBF;
+        let lbf = n / lumbar_geom::si::N_PER_LBF;
         Contour {
             level: lbf,
             label: format!("{what}: L5/S1 compression {n:.0} N ({lbf:.1} lbf)"),

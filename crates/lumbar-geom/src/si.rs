@@ -33,8 +33,9 @@ pub const KG_PER_LB: f64 = 0.453_592_37;
 pub const STANDARD_GRAVITY_M_PER_S2: f64 = 9.806_65;
 
 /// Newtons per pound-force: [`KG_PER_LB`] × [`STANDARD_GRAVITY_M_PER_S2`] = 4.4482216152605
-/// (exact; the product is correctly rounded in f64).
-pub const N_PER_LBF: f64 = KG_PER_LB * STANDARD_GRAVITY_M_PER_S2;
+/// exactly (the decimal product; written out so that it is the double nearest the exact value,
+/// which the f64 product need not be).
+pub const N_PER_LBF: f64 = 4.448_221_615_260_5;
 
 /// Newton-metres per inch-pound-force: [`N_PER_LBF`] × 0.0254 m.
 pub const NM_PER_INLBF: f64 = N_PER_LBF * (MM_PER_IN / 1000.0);
@@ -155,8 +156,8 @@ mod tests {
         assert!((KPA_PER_PSI - 6.894_757).abs() < 5e-7, "{KPA_PER_PSI}");
         assert!((NM_PER_INLBF - 0.112_984_8).abs() < 5e-8, "{NM_PER_INLBF}");
         assert_eq!(MM2_PER_IN2, 645.16);
-        // The pound-force's defining product, to the last digit of its exact value.
-        assert!((N_PER_LBF - 4.448_221_615_260_5).abs() < 1e-15);
+        // The pound-force is the defining product (0.45359237 x 9.80665 = 4.4482216152605).
+        assert!((N_PER_LBF - KG_PER_LB * STANDARD_GRAVITY_M_PER_S2).abs() <= 1e-15);
     }
 
     #[test]
