@@ -110,7 +110,7 @@ enum Command {
         #[arg(
             long = "activity-psi",
             value_delimiter = ',',
-            allow_negative_numbers = true
+            allow_hyphen_values = true
         )]
         activity_psi: Option<Vec<f64>>,
         /// Output format.
@@ -234,7 +234,7 @@ struct FigArgs {
     /// For table-8-1 and fig-8-6: search the L1/L2 center of reaction within +/-BRACKET of the
     /// disc depth (default 0.5: within the disc, as the thesis's figure 8.6; 1.5 is the wide
     /// search that equalises the erect stance outside the disc).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     bracket: f64,
 }
 

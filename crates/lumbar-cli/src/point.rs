@@ -18,7 +18,7 @@ pub(crate) struct PointArgs {
     #[arg(long)]
     pub(crate) subject: std::path::PathBuf,
     /// The load held in the hands, lb.
-    #[arg(long = "load-lb")]
+    #[arg(long = "load-lb", allow_negative_numbers = true)]
     pub(crate) load_lb: f64,
     /// The flexion angle ALPHA (hip-shoulder line from the vertical), degrees.
     #[arg(long = "flexion-deg", allow_negative_numbers = true)]
@@ -27,14 +27,14 @@ pub(crate) struct PointArgs {
     #[arg(long = "alpha0-deg", allow_negative_numbers = true)]
     pub(crate) alpha0_deg: f64,
     /// The weights P1,P2,P3,P4,P5 of eq. 7.1.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub(crate) weights: Vec<f64>,
     /// An upper limit on the net ligament tension, T_LIM, lb (eq. 7.5).
-    #[arg(long = "t-lim-lb")]
+    #[arg(long = "t-lim-lb", allow_negative_numbers = true)]
     pub(crate) t_lim_lb: Option<f64>,
     /// The centers of reaction f1,...,f5 as fractions of the disc depth from the disc centre,
     /// positive anterior, L1/L2 first (default: 0 at every level, the disc centres).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub(crate) reaction: Option<Vec<f64>>,
 }
 
@@ -154,6 +154,16 @@ pub(crate) fn solve(
         return Err(CliError::Argument {
             arg: "--activity-psi",
             problem: format!("the activity of {g} is {}, it must be finite", k[g]),
+        });
+    }
+    // K >= 0 (eq. 7.3): a muscle pulls, it cannot push.
+    if let Some(g) = MuscleGroup::ALL.into_iter().find(|&g| k[g] < 0.0) {
+        return Err(CliError::Argument {
+            arg: "--activity-psi",
+            problem: format!(
+                "the activity of {g} is {} psi; an activity is a muscle's stress in tension, >= 0                  (eq. 7.3)",
+                k[g]
+            ),
         });
     }
     let system = p.prepared.system(&p.fractions, p.load)?;

@@ -8,6 +8,7 @@ mod draw;
 mod golden_docs;
 mod invalid;
 mod model;
+mod negative;
 mod subject;
 mod sweep;
 

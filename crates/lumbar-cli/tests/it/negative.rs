@@ -1,0 +1,51 @@
+//! Issue 17, item 1: every numeric flag takes a leading minus, then validates the value.
+
+use crate::{assert_bad_input, lumbar, text};
+
+const POINT: [&str; 10] = [
+    "solve",
+    "--subject",
+    "fixtures/subjects/reference.toml",
+    "--flexion-deg",
+    "40",
+    "--alpha0-deg",
+    "46.25",
+    "--weights",
+    "0.1,0.23,0.2,1,1",
+    "--load-lb",
+];
+
+fn solve(load: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = POINT.to_vec();
+    args.push(load);
+    args.extend(extra);
+    lumbar(&args)
+}
+
+#[test]
+fn a_posterior_center_of_reaction_is_taken_without_an_equals_sign() {
+    let out = solve("25", &["--reaction", "-0.2,0,0,0,0.4", "--format", "json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["reaction_fraction"][0].as_f64(), Some(-0.2));
+}
+
+#[test]
+fn negative_values_are_parsed_then_refused_with_the_model_reason() {
+    let out = solve("-25", &[]);
+    assert_bad_input(&out, "load");
+    assert!(text(&out.stderr).contains("-25"), "{}", text(&out.stderr));
+    assert!(!text(&out.stderr).contains("unexpected argument"));
+
+    let out = solve("25", &["--t-lim-lb", "-5"]);
+    assert_bad_input(&out, "-5");
+
+    let mut args = POINT.to_vec();
+    args[8] = "-0.1,0.23,0.2,1,1";
+    args.push("25");
+    assert_bad_input(&lumbar(&args), "P1");
+
+    let out = solve("25", &["--activity-psi", "-10,0,0,0,0,0,0"]);
+    assert_bad_input(&out, "--activity-psi");
+    assert!(text(&out.stderr).contains(">= 0"), "{}", text(&out.stderr));
+}
