@@ -109,6 +109,10 @@ pub(crate) struct SweepArgs {
     out: PathBuf,
 }
 
+/// The most worker threads `--threads` may ask for: beyond the largest machines' cores, far
+/// below the thousands that stalled a 2-core machine (issue 17).
+const MAX_THREADS: usize = 256;
+
 fn argument(arg: &'static str, problem: impl Into<String>) -> CliError {
     CliError::Argument {
         arg,
@@ -285,6 +289,14 @@ pub(crate) fn run(args: &SweepArgs) -> Result<(), CliError> {
     if let Some(n) = args.threads {
         if n == 0 {
             return Err(argument("--threads", "is 0; give 1 or more"));
+        }
+        if n > MAX_THREADS {
+            return Err(argument(
+                "--threads",
+                format!(
+                    "is {n}; at most {MAX_THREADS} (more threads than points of work only                      stall the machine; the default is one per core)"
+                ),
+            ));
         }
         pool = pool.num_threads(n);
     }

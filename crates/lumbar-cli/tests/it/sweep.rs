@@ -555,3 +555,52 @@ fn an_unwritable_out_dir_exits_1() {
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("cannot write"));
 }
+
+/// Issue 17, item 6: a thread count beyond the cap is refused before any thread starts, and
+/// nothing is written.
+#[test]
+fn thread_counts_beyond_the_cap_are_refused() {
+    let dir = out_dir("threads-cap");
+    let out = lumbar(&[
+        "sweep",
+        "--subject",
+        SUBJECT,
+        "--loads-lb",
+        "0:100:50",
+        "--angles-deg",
+        "0:10:10",
+        "--alpha0-deg",
+        "30",
+        "--weights",
+        WEIGHTS,
+        "--threads",
+        "100000",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_bad_input(&out, "--threads");
+    assert!(
+        text(&out.stderr).contains("at most 256"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(!dir.exists());
+    // The cap itself is accepted.
+    sweep(
+        "threads-at-cap",
+        &[
+            "--subject",
+            SUBJECT,
+            "--loads-lb",
+            "0:100:50",
+            "--angles-deg",
+            "0:10:10",
+            "--alpha0-deg",
+            "30",
+            "--weights",
+            WEIGHTS,
+            "--threads",
+            "256",
+        ],
+    );
+}
