@@ -63,6 +63,12 @@ enum Format {
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
+enum QpFileFormat {
+    Json,
+    Toml,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
 enum TableFormat {
     Text,
     Csv,
@@ -122,6 +128,9 @@ enum Command {
     ExportQp {
         #[command(flatten)]
         point: point::PointArgs,
+        /// The QP file's format (docs/qp-format.md): JSON or TOML.
+        #[arg(long, value_enum, default_value = "json")]
+        format: QpFileFormat,
     },
     /// The QP solver on its own.
     Qp {
@@ -353,9 +362,13 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 Format::Text => outln!("{report}"),
             }
         }
-        Command::ExportQp { point } => {
+        Command::ExportQp { point, format } => {
             let s = io::read_subject(&point.subject)?;
-            outln!("{}", point::export_qp(&point, &s)?);
+            let format = match format {
+                QpFileFormat::Json => lumbar_qp::file::Format::Json,
+                QpFileFormat::Toml => lumbar_qp::file::Format::Toml,
+            };
+            outln!("{}", point::export_qp(&point, &s, format)?);
         }
         Command::Qp {
             what: QpCommand::Solve { file, format },

@@ -230,11 +230,15 @@ impl std::fmt::Display for SolveReport {
     }
 }
 
-pub(crate) fn export_qp(args: &PointArgs, subject: &Subject) -> Result<String, CliError> {
+pub(crate) fn export_qp(
+    args: &PointArgs,
+    subject: &Subject,
+    format: lumbar_qp::file::Format,
+) -> Result<String, CliError> {
     let p = args.prepare(subject)?;
     let system = p.prepared.system(&p.fractions, p.load)?;
     let (problem, _) = Responder::problem(&system, &p.weights, p.t_lim)?;
-    lumbar_qp::file::problem_to_json(&problem).map_err(|e| CliError::Argument {
+    lumbar_qp::file::problem_to_string(&problem, format).map_err(|e| CliError::Argument {
         arg: "export-qp",
         problem: e.to_string(),
     })

@@ -208,6 +208,32 @@ fn exported_qp_replays_to_the_same_optimum() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Issue 17, item 2: `export-qp --format toml` (and json) writes a file `qp solve` replays
+/// to the same optimum as the JSON export.
+#[test]
+fn exported_qp_in_toml_replays_like_the_json_export() {
+    let dir = std::env::temp_dir().join(format!("lumbar-export-toml-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut objectives = Vec::new();
+    for (format, name) in [("json", "point.json"), ("toml", "point.toml")] {
+        let mut args = vec!["export-qp"];
+        args.extend(POINT);
+        args.extend(["--format", format]);
+        let out = lumbar(&args);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let file = dir.join(name);
+        std::fs::write(&file, &out.stdout).unwrap();
+        let replay = json(&lumbar(&["qp", "solve", file.to_str().unwrap()]));
+        assert_eq!(replay["status"], "optimal");
+        objectives.push(replay["objective"].as_f64().unwrap());
+    }
+    assert_eq!(
+        objectives[0], objectives[1],
+        "TOML and JSON carry the same numbers"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn qp_solve_of_a_bad_file_exits_2() {
     let dir = std::env::temp_dir().join(format!("lumbar-badqp-{}", std::process::id()));
