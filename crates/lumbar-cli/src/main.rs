@@ -33,6 +33,7 @@ mod heatmap;
 mod io;
 mod plot;
 mod point;
+mod qp_text;
 mod reproduce;
 mod subject;
 mod sweep;
@@ -393,13 +394,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                         source
                     })?
                 ),
-                Format::Text => outln!(
-                    "{:?}: objective {:?}, {} iterations, x = {:?}",
-                    report.status,
-                    report.objective,
-                    report.iterations,
-                    report.x
-                ),
+                Format::Text => outln!("{}", qp_text::report_text(&report)),
             }
         }
         Command::Reproduce {

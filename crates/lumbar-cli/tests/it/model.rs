@@ -234,6 +234,36 @@ fn exported_qp_in_toml_replays_like_the_json_export() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Issue 17, item 8: the text report is for a person: status, objective, x, the active set
+/// with multipliers, the Kuhn-Tucker residuals; no Rust debug output.
+#[test]
+fn qp_solve_text_is_a_report_a_person_reads() {
+    let dir = std::env::temp_dir().join(format!("lumbar-qp-text-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut args = vec!["export-qp"];
+    args.extend(POINT);
+    let out = lumbar(&args);
+    let file = dir.join("point.json");
+    std::fs::write(&file, &out.stdout).unwrap();
+    let out = lumbar(&["qp", "solve", file.to_str().unwrap(), "--format", "text"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let t = text(&out.stdout);
+    for must in [
+        "status: optimal",
+        "objective",
+        "x[6] = ",
+        "active set",
+        "Kuhn-Tucker residuals",
+    ] {
+        assert!(t.contains(must), "`{must}` missing: {t}");
+    }
+    assert!(
+        !t.contains("Some(") && !t.contains("-0 ") && !t.contains("-0\n"),
+        "{t}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn qp_solve_of_a_bad_file_exits_2() {
     let dir = std::env::temp_dir().join(format!("lumbar-badqp-{}", std::process::id()));
