@@ -7,15 +7,18 @@
 #   tools/qp-ab.sh REV [RUNS]      e.g. tools/qp-ab.sh main 3
 #
 # Both sides run the working tree's benches/qp.rs (copied into REV's worktree), so that they
-# time the same cases; REV's lumbar-qp must have the public API the harness calls. Both build in
-# the working tree's target directory (QP_AB_TARGET to change it for REV): the registry crates
-# are shared, and REV's workspace crates, at another path, get their own artifacts.
+# time the same cases (if it does not build against REV's lumbar-qp, REV's own benches/qp.rs is
+# used, from commit 5769080 on). REV builds in its own target directory (QP_AB_TARGET, default
+# /tmp/qp-ab-target, kept: the first A/B builds the dependencies once, several minutes; later
+# ones rebuild the workspace crates only). It must not be the working tree's: cargo names a
+# workspace crate's artifacts by its path inside the workspace, so two checkouts of the same
+# workspace in one target directory overwrite each other's crates and bench binary.
 set -euo pipefail
 
 rev=${1:?usage: tools/qp-ab.sh REV [RUNS]}
 runs=${2:-2}
 root=$(git rev-parse --show-toplevel)
-target_b=${QP_AB_TARGET:-${CARGO_TARGET_DIR:-$root/target}}
+target_b=${QP_AB_TARGET:-/tmp/qp-ab-target}
 # a fixed path, so that the next A/B rebuilds only what changed
 wt=/tmp/qp-ab-wt-$(id -u)
 sha=$(git -C "$root" rev-parse --short "$rev")
@@ -27,19 +30,38 @@ trap cleanup EXIT
 git -C "$root" worktree add --detach "$wt" "$rev" >/dev/null 2>&1
 cp "$root/benches/qp.rs" "$root/benches/Cargo.toml" "$wt/benches/"
 
-# The bench executable of a tree: cargo's JSON messages name it.
+# The bench executable of a tree (cargo's JSON messages name it); empty if the build failed.
+log=$(mktemp /tmp/qp-ab-build.XXXXXX)
 bench_exe() {
     local dir=$1 target=$2
     (cd "$dir" && CARGO_TARGET_DIR=$target cargo bench -p lumbar-benches --bench qp --no-run \
-        --message-format=json 2>/dev/null) |
-        grep -o '"executable":"[^"]*"' | grep '/qp-' | tail -1 | cut -d'"' -f4
+        --message-format=json 2>"$log") |
+        grep -o '"executable":"[^"]*"' | grep '/qp-' | tail -1 | cut -d'"' -f4 || true
 }
 
 echo "building $rev ($sha) in $wt (target $target_b)..." >&2
 exe_a=$(bench_exe "$wt" "$target_b")
+if [ -z "$exe_a" ]; then
+    # REV's lumbar-qp lacks something the working tree's harness calls: time REV with its
+    # own benches/qp.rs (its cases may differ; the "ab:" lines must exist, from 5769080 on)
+    echo "the working tree's harness does not build against $rev; using $rev's own benches/qp.rs" >&2
+    git -C "$wt" checkout -- benches/qp.rs benches/Cargo.toml
+    exe_a=$(bench_exe "$wt" "$target_b")
+fi
+[ -n "$exe_a" ] || { cat "$log" >&2; echo "qp-ab: $rev does not build" >&2; exit 1; }
+bin=$(mktemp -d /tmp/qp-ab-bin.XXXXXX)
+cp "$exe_a" "$bin/a"
 echo "building the working tree..." >&2
 exe_b=$(bench_exe "$root" "${CARGO_TARGET_DIR:-$root/target}")
-[ -x "$exe_a" ] && [ -x "$exe_b" ] || { echo "qp-ab: a build failed" >&2; exit 1; }
+[ -n "$exe_b" ] || { cat "$log" >&2; echo "qp-ab: the working tree does not build" >&2; exit 1; }
+cp "$exe_b" "$bin/b"
+rm -f "$log"
+exe_a=$bin/a
+exe_b=$bin/b
+if cmp -s "$exe_a" "$exe_b"; then
+    echo "qp-ab: A and B are the same binary (REV is the working tree?); nothing to compare" >&2
+    exit 1
+fi
 
 out=$(mktemp -d /tmp/qp-ab-out.XXXXXX)
 for i in $(seq 1 "$runs"); do
@@ -62,4 +84,4 @@ for case in '(a)' '(b)' '(c)'; do
         done
     done
 done
-rm -rf "$out"
+rm -rf "$out" "$bin"
