@@ -27,14 +27,25 @@ pub(crate) struct PointArgs {
     #[arg(long = "alpha0-deg", allow_negative_numbers = true)]
     pub(crate) alpha0_deg: f64,
     /// The weights P1,P2,P3,P4,P5 of eq. 7.1.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        action = clap::ArgAction::Set,
+        required = true
+    )]
     pub(crate) weights: Vec<f64>,
     /// An upper limit on the net ligament tension, T_LIM, lb (eq. 7.5).
     #[arg(long = "t-lim-lb", allow_negative_numbers = true)]
     pub(crate) t_lim_lb: Option<f64>,
     /// The centers of reaction f1,...,f5 as fractions of the disc depth from the disc centre,
     /// positive anterior, L1/L2 first (default: 0 at every level, the disc centres).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        action = clap::ArgAction::Set
+    )]
     pub(crate) reaction: Option<Vec<f64>>,
 }
 

@@ -1,4 +1,5 @@
-//! Issue 17, item 1: every numeric flag takes a leading minus, then validates the value.
+//! Issue 17, items 1 and 7: every numeric flag takes a leading minus, then validates the value;
+//! list flags are given once.
 
 use crate::{assert_bad_input, lumbar, text};
 
@@ -48,4 +49,37 @@ fn negative_values_are_parsed_then_refused_with_the_model_reason() {
     let out = solve("25", &["--activity-psi", "-10,0,0,0,0,0,0"]);
     assert_bad_input(&out, "--activity-psi");
     assert!(text(&out.stderr).contains(">= 0"), "{}", text(&out.stderr));
+}
+
+/// Issue 17, item 7: `--weights` is shown as required, and given twice is refused as such
+/// (it was "got 10").
+#[test]
+fn weights_are_required_once() {
+    let mut args = POINT.to_vec();
+    args.push("25");
+    args.extend(["--weights", "0.1,0.23,0.2,1,1"]);
+    let out = lumbar(&args);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("'--weights <WEIGHTS>' cannot be used multiple times"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = lumbar(&[
+        "solve",
+        "--subject",
+        "fixtures/subjects/reference.toml",
+        "--load-lb",
+        "25",
+        "--flexion-deg",
+        "40",
+        "--alpha0-deg",
+        "46.25",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("--weights <WEIGHTS>"),
+        "{}",
+        text(&out.stderr)
+    );
 }
