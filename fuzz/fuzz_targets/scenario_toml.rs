@@ -23,7 +23,7 @@ fuzz_target!(|data: &[u8]| {
         && spec.angles_deg.len() <= 8
     {
         for p in run_row(&subject, &spec, 0) {
-            if let Some(v) = p.outcome.values() {
+            if let Some(v) = p.result.values() {
                 assert!(v.fields.activity_psi.iter().all(|x| x.is_finite()), "{v:?}");
                 assert!(v.objective.is_finite(), "{v:?}");
             }
@@ -36,12 +36,15 @@ fuzz_target!(|data: &[u8]| {
     }
     if let Ok(r) = run(&scenario, &subject) {
         for p in &r.points {
-            assert!(p.fields.activity_psi.iter().all(|x| x.is_finite()), "{p:?}");
-            assert!(
-                p.fields.compression_lb.iter().all(|x| x.is_finite()),
-                "{p:?}"
-            );
-            assert!(p.objective.is_finite(), "{p:?}");
+            // An unsolved point is an outcome; a solved one has finite numbers.
+            if let Some(v) = p.values() {
+                assert!(v.fields.activity_psi.iter().all(|x| x.is_finite()), "{p:?}");
+                assert!(
+                    v.fields.compression_lb.iter().all(|x| x.is_finite()),
+                    "{p:?}"
+                );
+                assert!(v.objective.is_finite(), "{p:?}");
+            }
         }
     }
 });
