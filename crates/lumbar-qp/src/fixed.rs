@@ -49,7 +49,7 @@ fn vec_n<const N: usize>(v: &[f64]) -> [f64; N] {
 /// `a . b` summed in the order of `kernels::dot` (four accumulators over the chunks of four,
 /// the tail from the left), so that both give the same bits.
 #[inline(always)]
-fn dot_n<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+pub(crate) fn dot_n<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
     let mut acc = [0.0_f64; 4];
     let chunks = N / 4;
     for c in 0..chunks {

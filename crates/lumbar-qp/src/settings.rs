@@ -25,6 +25,13 @@ pub struct Settings {
     /// unless that part is at rounding level (1e-14): skipping it would let the step cross it.
     /// Default 1e-11.
     pub dependency_tolerance: f64,
+    /// Whether problems of at most 8 variables with inequality rows and bounds only (no
+    /// equalities, no fixed variables, no scaling needed: the model's shape) take the small
+    /// path: stack arrays, a warm start checked on the reduced system of its free variables,
+    /// and otherwise the dual method of Goldfarb and Idnani; an answer it cannot verify goes
+    /// to the general solver. `false` sends every problem to the general solver (for
+    /// comparisons). Default true.
+    pub small_path: bool,
 }
 
 impl Default for Settings {
@@ -34,6 +41,7 @@ impl Default for Settings {
             feasibility_tolerance: 1e-9,
             optimality_tolerance: 1e-12,
             dependency_tolerance: 1e-11,
+            small_path: true,
         }
     }
 }

@@ -168,7 +168,8 @@ pub struct PointValues {
     pub objective: f64,
     /// QP iterations of the last solve.
     pub iterations: usize,
-    /// The constraints active at the optimum.
+    /// The constraints active at the optimum, in the problem's order (the ligament rows, then
+    /// the activity bounds), whatever order the solver added them in.
     pub active: Vec<ConstraintKind>,
     /// Their Kuhn-Tucker multipliers, in the same order.
     pub multipliers: Vec<f64>,

@@ -81,7 +81,8 @@ pub struct Response {
     pub objective: f64,
     /// QP iterations.
     pub iterations: usize,
-    /// The constraints active at the optimum.
+    /// The constraints active at the optimum, in the problem's order (the ligament rows, then
+    /// the activity bounds), whatever order the solver added them in.
     pub active: Vec<ConstraintKind>,
     /// Their Kuhn-Tucker multipliers, in the same order.
     pub multipliers: Vec<f64>,
@@ -431,9 +432,13 @@ impl Responder {
         // Clamp rounding below zero: K >= 0 holds to the solver's tolerance.
         let k = PerGroup::from_fn(|g: MuscleGroup| x[g.index()].max(0.0));
         let mult = self.qp.multipliers().to_owned();
-        let mut active = Vec::new();
-        let mut multipliers = Vec::new();
-        for &id in self.qp.working_set() {
+        // in the problem's order (rows, then bounds), not in the order the solver met them:
+        // the order of a working set is the algorithm's, not the model's
+        let mut ids = self.qp.working_set().to_vec();
+        ids.sort_unstable();
+        let mut active = Vec::with_capacity(ids.len());
+        let mut multipliers = Vec::with_capacity(ids.len());
+        for id in ids {
             if let Some(kind) = kind_of(id) {
                 active.push(kind);
                 multipliers.push(mult.get(id).unwrap_or(0.0));

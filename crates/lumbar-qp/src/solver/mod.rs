@@ -16,6 +16,7 @@ mod phase1;
 mod phase2;
 mod report;
 mod scaling;
+mod small;
 #[cfg(test)]
 mod tests;
 mod verify;
@@ -228,7 +229,15 @@ impl ActiveSetSolver {
                 return Err(QpError::UnknownConstraint { id });
             }
         }
+        self.ws.out.small = false;
         let status = match problem.rows_equilibrated() {
+            None if self.settings.small_path
+                && small::eligible(problem)
+                && self.ws.run_small(problem, &self.settings, working_set) =>
+            {
+                self.ws.out.small = true;
+                Status::Optimal
+            }
             None => self.ws.run(problem, &self.settings, working_set),
             Some((scaled, eq, ineq)) => {
                 let status = self.ws.run(&scaled, &self.settings, working_set);
@@ -237,6 +246,13 @@ impl ActiveSetSolver {
         };
         self.ws.out.status = Some(status);
         Ok(status)
+    }
+
+    /// Whether the small path answered the last solve ([`Settings::small_path`]); false if
+    /// the general solver did (the problem's shape, or an answer the small path could not
+    /// verify).
+    pub fn used_small_path(&self) -> bool {
+        self.ws.out.small
     }
 
     /// The status of the last solve (`None` before the first).

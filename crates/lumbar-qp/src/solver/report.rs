@@ -38,13 +38,8 @@ impl Workspace {
             self.gradient(pb);
         } else if snapped {
             let s = self.it.gsig;
-            let (g, x) = (&mut self.it.g, &self.it.x);
-            with_n!(n, hessian_times_plus(&pb.hessian, x, &pb.linear, g), else {
-                for i in 0..n {
-                    g[i] = dot(&pb.hessian[i * n..i * n + n], &x[..n]) + pb.linear[i];
-                }
-            });
-            g[..n].iter_mut().for_each(|v| *v *= s);
+            self.gradient_at_x(pb);
+            self.it.g[..n].iter_mut().for_each(|v| *v *= s);
         }
         let with_multipliers = with_multipliers && self.fac.ld == n;
         if with_multipliers && !self.it.lam_current {
@@ -58,9 +53,7 @@ impl Workspace {
         if self.it.gsig != 1.0 {
             self.it.g[..n].iter_mut().for_each(|v| *v *= inv);
         }
-        self.out.objective = 0.5 * dot(&self.it.x[..n], &self.it.g[..n])
-            + 0.5 * dot(&self.it.x[..n], &pb.linear)
-            + pb.constant;
+        self.objective_from_gradient(pb);
         if with_multipliers {
             for i in 0..self.fac.t {
                 let k = self.fac.w[i];
@@ -92,6 +85,25 @@ impl Workspace {
         }
         self.out.multipliers_reported = with_multipliers;
         self.kkt_residuals(pb);
+    }
+
+    /// `g = Gx + c` (unscaled) at the current `x`.
+    pub(super) fn gradient_at_x(&mut self, pb: &Problem) {
+        let n = self.n;
+        let (g, x) = (&mut self.it.g, &self.it.x);
+        with_n!(n, hessian_times_plus(&pb.hessian, x, &pb.linear, g), else {
+            for i in 0..n {
+                g[i] = dot(&pb.hessian[i * n..i * n + n], &x[..n]) + pb.linear[i];
+            }
+        });
+    }
+
+    /// The objective `1/2 x'(Gx + c) + 1/2 c'x + a` from `g = Gx + c` in the problem's units.
+    pub(super) fn objective_from_gradient(&mut self, pb: &Problem) {
+        let n = self.n;
+        self.out.objective = 0.5 * dot(&self.it.x[..n], &self.it.g[..n])
+            + 0.5 * dot(&self.it.x[..n], &pb.linear)
+            + pb.constant;
     }
 
     /// `kkt` from the residuals `res`, the multipliers by family and `g = Gx + c` (in the
@@ -128,25 +140,24 @@ impl Workspace {
             ineq(-r, self.out.mult_up[j]);
         }
         // stationarity: g - A_E'l_E - A_I'l_I - l_lo + l_up (multipliers are zero off the
-        // working set, so only its members contribute)
+        // working set, so only its members contribute, in the order of `R`'s columns)
         self.it.p[..n].copy_from_slice(&self.it.g[..n]);
         if with_multipliers {
-            for i in 0..self.fac.t {
-                match self.kind(self.fac.w[i]) {
-                    Kind::Eq(e) => axpy(
+            for id in &self.out.working_set {
+                match *id {
+                    ConstraintId::Equality(e) => axpy(
                         -self.out.mult_eq[e],
                         &pb.eq_normals[e * n..e * n + n],
                         &mut self.it.p[..n],
                     ),
-                    Kind::Ineq(e) => axpy(
+                    ConstraintId::Inequality(e) => axpy(
                         -self.out.mult_ineq[e],
                         &pb.ineq_normals[e * n..e * n + n],
                         &mut self.it.p[..n],
                     ),
-                    Kind::Lo(j) | Kind::Up(j) => {
+                    ConstraintId::Lower(j) | ConstraintId::Upper(j) => {
                         self.it.p[j] += self.out.mult_up[j] - self.out.mult_lo[j]
                     }
-                    Kind::Elastic => {}
                 }
             }
         }

@@ -83,12 +83,19 @@ impl Workspace {
     /// tolerance of `verified_feasible`: cancellation along large iterates can leave a member
     /// off its row (regression test `a_member_left_off_its_row_by_cancellation_is_refined`).
     pub(super) fn members_active(&self, pb: &Problem, st: &Settings) -> bool {
+        self.active_at(pb, st, self.fac.w[..self.fac.t].iter().copied())
+    }
+
+    /// Whether the constraints `members` (internal indices) are active at `x`, to the
+    /// tolerance of `members_active`.
+    pub(super) fn active_at(
+        &self,
+        pb: &Problem,
+        st: &Settings,
+        members: impl Iterator<Item = usize> + Clone,
+    ) -> bool {
         let ftol = st.feasibility_tolerance;
-        let members = || {
-            self.fac.w[..self.fac.t]
-                .iter()
-                .map(|&k| (k, self.it.res[k].abs()))
-        };
+        let members = || members.clone().map(|k| (k, self.it.res[k].abs()));
         if members().all(|(_, r)| r <= ftol) {
             return true;
         }

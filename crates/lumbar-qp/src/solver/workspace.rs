@@ -151,6 +151,8 @@ pub(super) struct Report {
     pub(super) multipliers_reported: bool,
     /// A dependency test of this solve overflowed.
     pub(super) overflow: bool,
+    /// The small path answered the last solve.
+    pub(super) small: bool,
 }
 
 /// What `prepare` found still valid from the last solve.
@@ -337,6 +339,39 @@ impl Workspace {
             hessian: same_g,
             factor: keep_factor,
         }
+    }
+
+    /// `prepare` for the small path, which keeps nothing from the last solve and leaves the
+    /// factorisation alone: sizes, the results cleared, the constraint lists. `anorm` is this
+    /// problem's now, so the general solver's next `prepare` must not take the rows for its
+    /// cached ones (`chol_ok` false makes it recompute both).
+    pub(super) fn prepare_small(&mut self, pb: &Problem) {
+        let (n, mi) = (pb.n(), pb.n_inequalities());
+        self.size_for(pb);
+        self.cache.chol_ok = false;
+        self.cache.factor_ok = false;
+        self.it.lam_current = false;
+        self.out.iterations = 0;
+        self.out.working_set.clear();
+        self.out.conflicting.clear();
+        self.out.mult_ineq.fill(0.0);
+        self.out.mult_lo.fill(0.0);
+        self.out.mult_up.fill(0.0);
+        self.out.kkt = Kkt::default();
+        self.cons.lo_idx.clear();
+        self.cons.up_idx.clear();
+        self.cons.fix_idx.clear();
+        for j in 0..n {
+            self.cons.fixed[j] = false;
+            if pb.lower[j].is_finite() {
+                self.cons.lo_idx.push(j);
+            }
+            if pb.upper[j].is_finite() {
+                self.cons.up_idx.push(j);
+            }
+        }
+        self.cons.anorm[..mi].copy_from_slice(&pb.ineq_norms);
+        self.cons.anorm[mi..].fill(1.0);
     }
 
     #[inline]

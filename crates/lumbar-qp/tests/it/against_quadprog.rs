@@ -42,20 +42,41 @@ fn check_against_quadprog(p: &Dense, solver: &mut ActiveSetSolver, label: &str) 
     }
 }
 
+/// Both paths: the small path (the default for this shape) and the general solver.
 #[test]
 fn ten_thousand_problems_of_the_thesis_shape_match_quadprog() {
-    let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();
+    for small_path in [true, false] {
+        thesis_shape_matches_quadprog(small_path);
+    }
+}
+
+fn thesis_shape_matches_quadprog(small_path: bool) {
+    let settings = Settings {
+        small_path,
+        ..Settings::default()
+    };
+    let mut solver = ActiveSetSolver::new(settings).unwrap();
     let mut infeasible_start = 0;
+    let mut answered_small = 0;
     for seed in 0..10_000u64 {
         let p = thesis_shape(seed, seed % 2 == 0, seed % 3 == 0);
         if p.violation(&[0.0; 7]) > 0.0 {
             infeasible_start += 1;
         }
-        let solved = check_against_quadprog(&p, &mut solver, &format!("thesis seed {seed}"));
+        let label = format!("small path {small_path}, thesis seed {seed}");
+        let solved = check_against_quadprog(&p, &mut solver, &label);
         assert!(
             solved,
             "thesis-shape problems are feasible by construction (seed {seed})"
         );
+        answered_small += usize::from(solver.used_small_path());
+    }
+    // the small path answers every problem of this shape (a fallback to the general solver
+    // here is a regression of the small path), and none when it is off
+    if small_path {
+        assert_eq!(answered_small, 10_000);
+    } else {
+        assert_eq!(answered_small, 0);
     }
     // the suite must exercise phase 1: x = 0 is infeasible for a good share of problems
     assert!(
@@ -64,18 +85,27 @@ fn ten_thousand_problems_of_the_thesis_shape_match_quadprog() {
     );
 }
 
+/// Random shapes, half of the seeds with the small path off (it takes the problems of at
+/// most 8 variables without equalities).
 #[test]
 fn random_shapes_up_to_thirty_variables_match_quadprog() {
-    let mut solver = ActiveSetSolver::new(Settings::default()).unwrap();
+    let mut solvers = [true, false].map(|small_path| {
+        ActiveSetSolver::new(Settings {
+            small_path,
+            ..Settings::default()
+        })
+        .unwrap()
+    });
     let mut count = 0;
     for seed in 0..1500u64 {
+        let solver = &mut solvers[(seed / 2 % 2) as usize];
         let n = 1 + (seed as usize * 7) % 30;
         let me = (seed as usize / 3) % 3.min(n);
         let mi = (seed as usize * 13) % (2 * n + 5);
         let p = random_shape(1_000_000 + seed, n, me, mi, seed % 4 == 1);
         if check_against_quadprog(
             &p,
-            &mut solver,
+            solver,
             &format!("random seed {seed} n {n} me {me} mi {mi}"),
         ) {
             count += 1;

@@ -3,12 +3,27 @@
 use crate::common::{rel_diff, thesis_shape};
 use lumbar_qp::{ActiveSetSolver, ConstraintId, Settings, Status};
 
+/// Default settings, with or without the small path.
+fn settings(small_path: bool) -> Settings {
+    Settings {
+        small_path,
+        ..Settings::default()
+    }
+}
+
 /// A sweep: the linear term and the row bounds move slowly; each problem is warm-started from
-/// the previous working set and compared with a cold solve.
+/// the previous working set and compared with a cold solve of the other path (the general
+/// solver's cold solve for the small path's warm one, and the other way round).
 #[test]
 fn warm_starts_along_a_sweep_match_cold_solves_with_fewer_iterations() {
-    let mut cold = ActiveSetSolver::new(Settings::default()).unwrap();
-    let mut warm = ActiveSetSolver::new(Settings::default()).unwrap();
+    for small_path in [true, false] {
+        warm_starts_along_a_sweep(small_path);
+    }
+}
+
+fn warm_starts_along_a_sweep(small_path: bool) {
+    let mut cold = ActiveSetSolver::new(settings(!small_path)).unwrap();
+    let mut warm = ActiveSetSolver::new(settings(small_path)).unwrap();
     let (mut it_cold, mut it_warm, mut zero_iteration) = (0, 0, 0);
     for seed in 0..40u64 {
         let base = thesis_shape(seed, true, seed % 2 == 0);
@@ -31,7 +46,7 @@ fn warm_starts_along_a_sweep_match_cold_solves_with_fewer_iterations() {
             let xw: Vec<f64> = warm.x().iter().copied().collect();
             assert!(
                 rel_diff(&xw, &xc) <= 1e-9,
-                "seed {seed} step {step}: {xw:?} vs {xc:?}"
+                "small path {small_path}, seed {seed} step {step}: {xw:?} vs {xc:?}"
             );
             it_cold += cold.iterations();
             it_warm += warm.iterations();
@@ -44,20 +59,22 @@ fn warm_starts_along_a_sweep_match_cold_solves_with_fewer_iterations() {
     }
     assert!(
         it_warm * 2 < it_cold,
-        "warm {it_warm} vs cold {it_cold} iterations"
+        "small path {small_path}: warm {it_warm} vs cold {it_cold} iterations"
     );
     assert!(
         zero_iteration > 1000,
-        "the old working set was still optimal only {zero_iteration} times of 2000"
+        "small path {small_path}: the old working set was still optimal only {zero_iteration} \
+         times of 2000"
     );
 }
 
-/// Any working set, even a bad one (infeasible, dependent, not optimal), gives the optimum.
+/// Any working set, even a bad one (infeasible, dependent, not optimal), gives the optimum,
+/// on either path (compared with the other path's cold solve).
 #[test]
 fn a_wrong_warm_start_still_reaches_the_optimum() {
-    let mut cold = ActiveSetSolver::new(Settings::default()).unwrap();
-    let mut warm = ActiveSetSolver::new(Settings::default()).unwrap();
-    for seed in 0..200u64 {
+    for (seed, small_path) in (0..400u64).map(|k| (k / 2, k % 2 == 0)) {
+        let mut cold = ActiveSetSolver::new(settings(!small_path)).unwrap();
+        let mut warm = ActiveSetSolver::new(settings(small_path)).unwrap();
         let p = thesis_shape(seed, true, false).problem();
         assert_eq!(cold.solve(&p).unwrap(), Status::Optimal);
         let m = p.n_inequalities();
@@ -73,7 +90,10 @@ fn a_wrong_warm_start_still_reaches_the_optimum() {
         );
         let xc: Vec<f64> = cold.x().iter().copied().collect();
         let xw: Vec<f64> = warm.x().iter().copied().collect();
-        assert!(rel_diff(&xw, &xc) <= 1e-9, "seed {seed}");
+        assert!(
+            rel_diff(&xw, &xc) <= 1e-9,
+            "small path {small_path}, seed {seed}"
+        );
     }
 }
 
