@@ -22,7 +22,7 @@
 //! solver, which reports it: the small path never decides an outcome other than an optimum.
 
 use super::*;
-use crate::fixed::{MAX_N, dot_n, hessian_times_plus};
+use crate::fixed::{MAX_N, dot_n, hessian_times_plus, reflect};
 
 /// The active set is a bit mask of the internal indices (rows, then lower, then upper bounds).
 const MAX_ROWS: usize = 128 - 2 * MAX_N;
@@ -470,13 +470,17 @@ impl<const N: usize> Small<'_, N> {
         if !t.is_finite() {
             return None;
         }
+        // the primal direction z = J2 d2 (zero for a dependent p)
+        let mut z = [0.0; N];
         if !dependent {
-            // x += t J2 d2
             for c in q..N {
-                let f = t * d[c];
+                let f = d[c];
                 for i in 0..N {
-                    self.x[i] += f * self.j[c][i];
+                    z[i] += f * self.j[c][i];
                 }
+            }
+            for i in 0..N {
+                self.x[i] += t * z[i];
             }
         }
         for c in 0..q {
@@ -484,7 +488,7 @@ impl<const N: usize> Small<'_, N> {
         }
         self.u[q] += t;
         if t2 <= t1 {
-            self.add(p, d);
+            self.add(p, d, &z, d2sq);
             Some(true)
         } else {
             self.release(drop?);
@@ -492,19 +496,28 @@ impl<const N: usize> Small<'_, N> {
         }
     }
 
-    /// Adds `p` (with `d = J'a_p`): Givens rotations map `d`'s tail onto its entry `q`, and
-    /// the same rotations of `J`'s last columns keep `J'N = [R; 0]`.
-    fn add(&mut self, p: usize, mut d: [f64; N]) {
+    /// Adds `p` (with `d = J'a_p`, `z = J2 d2`, `d2sq = |d2|^2`): one Householder reflection
+    /// of `J`'s last `N - q` columns maps `d`'s tail `d2` onto `alpha e1` (as the general
+    /// solver's `add_column`), which keeps `J'GJ = I` and `J'N = [R; 0]`.
+    fn add(&mut self, p: usize, mut d: [f64; N], z: &[f64; N], d2sq: f64) {
         let q = self.q;
-        for c in (q + 1..N).rev() {
-            let (cs, sn, rr) = givens(d[c - 1], d[c]);
-            if sn == 0.0 {
-                continue;
+        if q + 1 < N {
+            let sigma = d2sq.sqrt();
+            let alpha = if d[q] >= 0.0 { -sigma } else { sigma };
+            let mut v = [0.0; N];
+            v[..N - q].copy_from_slice(&d[q..]);
+            v[0] -= alpha;
+            let vtv: f64 = v.iter().map(|e| e * e).sum();
+            if vtv > 0.0 {
+                reflect::<N>(
+                    self.j.as_flattened_mut(),
+                    q,
+                    &v[..N - q],
+                    2.0 / vtv,
+                    Some((z, alpha)),
+                );
             }
-            d[c - 1] = rr;
-            d[c] = 0.0;
-            let (lo, hi) = self.j.split_at_mut(c);
-            rotate(cs, sn, &mut lo[c - 1], &mut hi[0]);
+            d[q] = alpha;
         }
         self.r[q][..=q].copy_from_slice(&d[..=q]);
         self.act[q] = p;
