@@ -11,7 +11,8 @@
 //! appendix D: from a feasible point, the step that keeps the working set active
 //! (`p = -Z (Z'GZ)^-1 Z'(Gx + c)`, D.12-D.17), the ratio test (D.18-D.23), the Kuhn-Tucker
 //! multipliers from `R lambda = Q_1 grad F` (D.29-D.33), and the release of the most negative
-//! multiplier. The solution `x*` is optimal when it is feasible and
+//! multiplier (for the model's small problems a dual active-set method on stack arrays runs
+//! first: "The small path" below). The solution `x*` is optimal when it is feasible and
 //!
 //! ```text
 //! Gx* + c = sum_E lambda_i a_i + sum_I lambda_i a_i,  lambda_i >= 0 and lambda_i (a_i'x* - b_i) = 0 on I.
@@ -26,6 +27,11 @@
 //!   kernels take the cubic set-up from 24 variables on.
 //! * Warm start: [`ActiveSetSolver::solve_from`] takes the previous working set and first
 //!   checks, at the cost of one factorisation, whether it is still optimal.
+//! * The small path ([`Settings::small_path`], on by default): problems of at most 8
+//!   variables with inequality rows and bounds only, the model's shape, are solved on stack
+//!   arrays, a warm start checked on the reduced system of its free variables and otherwise
+//!   by the dual method of Goldfarb and Idnani (below, "The small path"); every answer passes
+//!   the same verification, and anything it cannot verify goes to the general solver.
 //! * Bad input is a [`QpError`]; infeasibility, a non-positive-definite `G` and the iteration
 //!   limit are outcomes ([`Status`], [`Outcome`]).
 //! * Problems and reports are saved and replayed as JSON or TOML: [`mod@file`], behind the
@@ -114,6 +120,31 @@
 //!    at condition 1e13, `R^-1 J1'g` loses the multipliers); the check costs a few
 //!    comparisons when the residuals are within `1e-6 (1 + |c|)`.
 
+//! ## The small path
+//!
+//! A problem of at most 8 variables with no equalities and no fixed variables, whose `G` has
+//! its diagonal in `[2^-40, 2^40]` and whose rows need no scaling (every problem the model
+//! makes: 7 activities, `K >= 0`, 10 ligament rows) is first solved on stack arrays of
+//! compile-time size (`solver/small.rs`):
+//!
+//! * a warm start is checked directly: with the members' bounds fixing their variables, the
+//!   minimiser on the working set comes from the Cholesky factor of the free block `G_FF` and
+//!   the Schur complement of the member rows; feasible and with no negative multiplier, it is
+//!   the optimum (0 iterations), at the cost of a factor of the free block only;
+//! * otherwise the dual active-set method of Goldfarb and Idnani (1983) runs from `-G^-1 c`
+//!   on the representation above (`J = L^-T Q`, `J'N = [R; 0]`): add the most violated
+//!   constraint, step along `J2 J2'a` in `x` and `-R^-1 J1'a` in the multipliers until it is
+//!   active or a member's multiplier reaches 0, and release that member. Its iterates are
+//!   dual feasible, so it needs no phase 1; a strictly convex problem has one optimum, the
+//!   point phase 2 reaches from the primal side.
+//!
+//! Its answer is reported only if it passes step 7's checks (without the refinement), from
+//! fresh residuals. `G` not positive definite, conflicting constraints, its iteration cap or
+//! a failed check hand the problem to the general solver (steps 0-7), which decides and
+//! reports every outcome other than an optimum. [`ActiveSetSolver::used_small_path`] says
+//! which path answered; `Settings { small_path: false, .. }` sends everything to the general
+//! solver (the tests run both).
+//!
 //! ## What appendix D leaves out
 //!
 //! * **Phase 1.** If the start is infeasible, the solver minimises one elastic variable

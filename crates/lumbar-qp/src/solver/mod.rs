@@ -7,7 +7,9 @@
 //! * `gradient`: `g`, `J'g`, the multipliers and the minimiser on the working set;
 //! * `crash`, `phase1`, `phase2`: the three stages that move `x`;
 //! * `report`: the results and the Kuhn-Tucker residuals; `verify`: every optimum checked;
-//! * `scaling`: the exact power-of-2 scalings of `G` and of the rows.
+//! * `scaling`: the exact power-of-2 scalings of `G` and of the rows;
+//! * `small`: the small path for the model's shape (crate docs, "The small path"), tried
+//!   first by [`ActiveSetSolver::solve_from`], verified by `verify`'s checks.
 
 mod crash;
 mod factor;
