@@ -29,7 +29,10 @@ fn open_gap(s: &ActiveSetSolver, status: Status) {
         Status::NumericalBreakdown,
         "an open finding changed its answer: assert the better one now"
     );
-    assert!(s.x().iter().all(|v| *v == 0.0), "a breakdown reports no iterate");
+    assert!(
+        s.x().iter().all(|v| *v == 0.0),
+        "a breakdown reports no iterate"
+    );
 }
 
 /// fuzz/seeds/qp_solve/breakdown-linear-1e300: min 0.15 x^2 - 1e300 x subject to 0.785 x >=
