@@ -269,7 +269,8 @@ impl ActiveSetSolver {
     pub fn objective(&self) -> f64 {
         self.ws.out.objective
     }
-    /// Iterations of the last solve (steps plus releases, phase 1 and 2).
+    /// Iterations of the last solve: steps plus releases (the general solver's phase 1 and 2,
+    /// or the small path's additions and releases; 0 when a warm start was still optimal).
     pub fn iterations(&self) -> usize {
         self.ws.out.iterations
     }
