@@ -52,7 +52,7 @@ fn objectives_match(small_path: bool) {
             solver.used_small_path()
         );
         if solver.used_small_path() {
-            answered_small.push(name.clone());
+            answered_small.push(name);
         }
         if small_path {
             assert_eq!(solver.used_small_path(), small_shape, "{name}");
