@@ -46,5 +46,5 @@ pub use crate::error::{Input, SweepError};
 pub use crate::file::{AxisSection, SweepSection};
 pub use crate::point::Start;
 pub use axis::{Alpha0, Axis, AxisError, MAX_AXIS_POINTS};
-pub use run::{SweepPoint, SweepRun, run, run_row};
+pub use run::{SweepPoint, SweepRun, run, run_row, run_streamed};
 pub use spec::{MAX_GRID_POINTS, SweepSpec};

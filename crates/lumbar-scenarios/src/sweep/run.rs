@@ -3,6 +3,9 @@
 use lumbar_anatomy::Subject;
 use lumbar_geom::{Angle, Pounds};
 use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Condvar, Mutex, MutexGuard};
 
 use super::axis::Axis;
 use super::spec::SweepSpec;
@@ -132,27 +135,161 @@ fn run_row_with(
 }
 
 /// Validates the spec and runs every point, the load rows in parallel on the current rayon
-/// pool; `progress` is called with the number of points each time a row finishes (from any
-/// thread, in any order). The result does not depend on the pool's size.
+/// pool's number of threads; `progress` is called with the number of points each time a row
+/// finishes (from any thread, in any order). The result does not depend on the pool's size.
 pub fn run(
     subject: &Subject,
     spec: &SweepSpec,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepRun, SweepError> {
-    spec.validate(subject)?;
-    let shared = shared_postures(subject, spec);
-    let rows: Vec<Vec<SweepPoint>> = (0..spec.loads_lb.len())
-        .into_par_iter()
-        .map(|i| {
-            let row = run_row_with(subject, spec, i, shared.as_deref());
+    let mut rows: Vec<Vec<SweepPoint>> = Vec::with_capacity(spec.loads_lb.len());
+    let streamed = run_streamed(
+        subject,
+        spec,
+        usize::MAX,
+        &|_, row| {
             progress(row.len());
             row
-        })
-        .collect();
+        },
+        &mut |_, row| {
+            rows.push(row);
+            Ok::<(), std::convert::Infallible>(())
+        },
+    )?;
+    match streamed {
+        Ok(()) => {}
+        Err(never) => match never {},
+    }
     Ok(SweepRun {
         loads_lb: spec.loads_lb,
         angles_deg: spec.angles_deg,
         points: rows.into_iter().flatten().collect(),
+    })
+}
+
+/// What the workers of [`run_streamed`] share: the rows finished ahead of the next one to hand
+/// over, and the consumer.
+struct Ordered<'c, T, E> {
+    /// The row `in_order` takes next; every row before it has been handed over.
+    next: usize,
+    /// Rows finished but not yet handed over (each after `next`).
+    ready: BTreeMap<usize, T>,
+    in_order: &'c mut (dyn FnMut(usize, T) -> Result<(), E> + Send),
+    /// The consumer's error: no row starts after it, and nothing more is handed over.
+    error: Option<E>,
+    /// A worker panicked: the others stop (the panic is raised again when they have).
+    abandoned: bool,
+}
+
+/// Marks the shared state abandoned if a worker unwinds while it holds a row, so that no other
+/// worker waits for that row forever.
+struct AbandonOnPanic<'a, 'c, T, E> {
+    state: &'a Mutex<Ordered<'c, T, E>>,
+    moved: &'a Condvar,
+}
+
+impl<T, E> Drop for AbandonOnPanic<'_, '_, T, E> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            lock(self.state).abandoned = true;
+            self.moved.notify_all();
+        }
+    }
+}
+
+fn lock<'a, X>(m: &'a Mutex<X>) -> MutexGuard<'a, X> {
+    // A worker that panicked marks the state abandoned before it lets go: still consistent.
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Validates the spec and runs every point as [`run`] does, handing the rows over as they
+/// finish instead of collecting them: `each_row(i, points)` runs on the thread that computed
+/// load row `i` (rows in parallel, in any order; this is where a caller formats a row), and
+/// `in_order(i, t)` takes its result for `i = 0, 1, 2, ...`, in load order, one call at a time.
+/// At most `window` rows (at least one per thread) are started ahead of the next row
+/// `in_order` takes, so the rows held in memory stay bounded whatever the grid's size.
+///
+/// The rows run on as many threads as the current rayon pool has (the caller chooses it with
+/// `rayon::ThreadPool::install`); each row has a [`PointSolver`] of its own, so every point,
+/// and every byte a caller makes of it, is the same whatever the number of threads.
+/// `each_row` must not wait for other rows (it runs while later rows wait for the window).
+///
+/// The outer error is bad input (nothing ran). The inner one is `in_order`'s first error: no
+/// row starts after it, and `in_order` is not called again.
+pub fn run_streamed<T: Send, E: Send>(
+    subject: &Subject,
+    spec: &SweepSpec,
+    window: usize,
+    each_row: &(dyn Fn(usize, Vec<SweepPoint>) -> T + Sync),
+    in_order: &mut (dyn FnMut(usize, T) -> Result<(), E> + Send),
+) -> Result<Result<(), E>, SweepError> {
+    spec.validate(subject)?;
+    let shared = shared_postures(subject, spec);
+    let rows = spec.loads_lb.len();
+    let threads = rayon::current_num_threads().clamp(1, rows.max(1));
+    let window = window.max(threads);
+    let claimed = AtomicUsize::new(0);
+    let state = Mutex::new(Ordered {
+        next: 0,
+        ready: BTreeMap::new(),
+        in_order,
+        error: None,
+        abandoned: false,
+    });
+    let moved = Condvar::new();
+    let work = || {
+        let _guard = AbandonOnPanic {
+            state: &state,
+            moved: &moved,
+        };
+        loop {
+            // Rows are claimed in load order, so the next row to hand over is always held by a
+            // worker that is computing it: a worker waiting for the window cannot wait forever.
+            let i = claimed.fetch_add(1, Ordering::Relaxed);
+            if i >= rows {
+                return;
+            }
+            {
+                let mut s = lock(&state);
+                while i >= s.next.saturating_add(window) && s.error.is_none() && !s.abandoned {
+                    s = moved.wait(s).unwrap_or_else(|e| e.into_inner());
+                }
+                if s.error.is_some() || s.abandoned {
+                    return;
+                }
+            }
+            let t = each_row(i, run_row_with(subject, spec, i, shared.as_deref()));
+            let mut s = lock(&state);
+            let s = &mut *s;
+            if s.error.is_some() || s.abandoned {
+                return;
+            }
+            s.ready.insert(i, t);
+            while s.error.is_none() && !s.abandoned {
+                let Some(t) = s.ready.remove(&s.next) else {
+                    break;
+                };
+                match (s.in_order)(s.next, t) {
+                    Ok(()) => s.next += 1,
+                    Err(e) => {
+                        s.error = Some(e);
+                        s.ready.clear();
+                    }
+                }
+            }
+            moved.notify_all();
+        }
+    };
+    std::thread::scope(|scope| {
+        for _ in 1..threads {
+            scope.spawn(work);
+        }
+        work();
+    });
+    let s = state.into_inner().unwrap_or_else(|e| e.into_inner());
+    Ok(match s.error {
+        Some(e) => Err(e),
+        None => Ok(()),
     })
 }
 
@@ -241,6 +378,104 @@ mod tests {
             (100.0, 0.0)
         );
         assert_eq!(one.at(2, 7).flexion_deg, 70.0);
+    }
+
+    #[test]
+    fn streamed_rows_come_in_load_order_with_the_points_of_run_on_any_pool() {
+        let subject = subject();
+        let spec = spec(Reaction::Equalise(Equalisation::default()));
+        let collected = run(&subject, &spec, &|_| {}).unwrap().points;
+        for threads in [1, 2, 3] {
+            for window in [1, 2, 100] {
+                let mut order = Vec::new();
+                let mut points = Vec::new();
+                let max_ahead = AtomicUsize::new(0);
+                let taken = AtomicUsize::new(0);
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap()
+                    .install(|| {
+                        run_streamed(
+                            &subject,
+                            &spec,
+                            window,
+                            &|i, row| {
+                                let ahead = i - taken.load(Ordering::SeqCst);
+                                max_ahead.fetch_max(ahead, Ordering::SeqCst);
+                                (i, row)
+                            },
+                            &mut |i, (j, row)| {
+                                assert_eq!(i, j);
+                                order.push(i);
+                                points.extend(row);
+                                taken.store(i + 1, Ordering::SeqCst);
+                                Ok::<(), ()>(())
+                            },
+                        )
+                    })
+                    .unwrap()
+                    .unwrap();
+                assert_eq!(order, [0, 1, 2], "{threads} threads, window {window}");
+                assert_eq!(points, collected, "{threads} threads, window {window}");
+                // A row starts only within the window (at least one row per thread).
+                let allowed = window.max(threads.min(3));
+                assert!(
+                    max_ahead.load(Ordering::SeqCst) < allowed,
+                    "{threads} threads, window {window}: a row ran {} ahead",
+                    max_ahead.load(Ordering::SeqCst)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn an_error_of_the_consumer_stops_the_stream() {
+        let subject = subject();
+        let mut s = spec(Reaction::Fractions([0.0; 5]));
+        s.loads_lb = Axis::parse("0:400:10").unwrap();
+        for threads in [1, 2] {
+            let mut calls = Vec::new();
+            let started = AtomicUsize::new(0);
+            let result = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| {
+                    run_streamed(
+                        &subject,
+                        &s,
+                        2,
+                        &|_, row| {
+                            started.fetch_add(1, Ordering::SeqCst);
+                            row.len()
+                        },
+                        &mut |i, _| {
+                            calls.push(i);
+                            if i == 3 {
+                                Err(format!("row {i}"))
+                            } else {
+                                Ok(())
+                            }
+                        },
+                    )
+                })
+                .unwrap();
+            assert_eq!(result, Err("row 3".to_owned()));
+            assert_eq!(calls, [0, 1, 2, 3], "{threads} threads");
+            // Rows 4 and 5 at most could have started within the window; not the 41 rows.
+            assert!(started.load(Ordering::SeqCst) <= 6, "{threads} threads");
+        }
+        // Bad input is the outer error: nothing runs.
+        s.angles_deg = Axis::parse("0:100:10").unwrap();
+        let r = run_streamed(&subject, &s, 2, &|_, _| (), &mut |_, ()| Ok::<(), ()>(()));
+        assert!(matches!(
+            r,
+            Err(SweepError::Input {
+                input: Input::Angles,
+                ..
+            })
+        ));
     }
 
     #[test]
