@@ -72,36 +72,118 @@ pub(crate) fn write_atomic_with(
     path: &Path,
     fill: impl FnOnce(&mut std::io::BufWriter<fs::File>) -> std::io::Result<()>,
 ) -> Result<(), CliError> {
-    let err = |source| CliError::Write {
-        path: path.to_owned(),
-        source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
-        _ => Path::new(".").to_owned(),
-    };
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| err(std::io::Error::other("the path names no file")))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    // Listed before it exists: a signal from here on removes it (or finds nothing).
-    in_progress().push(tmp.clone());
-    let result = (|| {
-        let mut f = std::io::BufWriter::with_capacity(1 << 20, fs::File::create(&tmp)?);
-        fill(&mut f)?;
-        let f = f.into_inner().map_err(|e| e.into_error())?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+    let mut f = AtomicFile::create(path)?;
+    let written = fill(f.writer());
+    f.check(written)?;
+    f.commit()
+}
+
+/// A result file being written: a temporary file `.NAME.tmp-PID` in the result's directory,
+/// renamed to the result's name by [`AtomicFile::commit`] once whole and synced. Dropped
+/// uncommitted (an error, a panic) or interrupted by a signal, it is removed: the file under the
+/// result's name is then the old one, or none.
+pub(crate) struct AtomicFile {
+    path: PathBuf,
+    tmp: PathBuf,
+    /// `None` once committed.
+    file: Option<std::io::BufWriter<fs::File>>,
+}
+
+impl AtomicFile {
+    /// Creates the temporary file for `path`.
+    pub(crate) fn create(path: &Path) -> Result<Self, CliError> {
+        Self::create_tagged(path, "")
     }
-    in_progress().retain(|p| p != &tmp);
-    result.map_err(err)
+
+    /// Creates a second temporary file for `path` while the first is open, `.NAME.tmp-PID`
+    /// followed by `tag`.
+    pub(crate) fn create_tagged(path: &Path, tag: &str) -> Result<Self, CliError> {
+        let err = |source| CliError::Write {
+            path: path.to_owned(),
+            source,
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
+            _ => Path::new(".").to_owned(),
+        };
+        let file_name = path
+            .file_name()
+            .ok_or_else(|| err(std::io::Error::other("the path names no file")))?;
+        let tmp = dir.join(format!(
+            ".{}.tmp-{}{tag}",
+            file_name.to_string_lossy(),
+            std::process::id()
+        ));
+        // Listed before it exists: a signal from here on removes it (or finds nothing).
+        in_progress().push(tmp.clone());
+        let mut f = AtomicFile {
+            path: path.to_owned(),
+            tmp,
+            file: None,
+        };
+        // Readable too: a writer may read back what it wrote (points.json moves its rows).
+        let file = fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(true)
+            .open(&f.tmp)
+            .map_err(err)?;
+        f.file = Some(std::io::BufWriter::with_capacity(1 << 20, file));
+        Ok(f)
+    }
+
+    /// The result's path.
+    pub(crate) fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The buffered temporary file (at its end unless the caller seeks).
+    pub(crate) fn writer(&mut self) -> &mut std::io::BufWriter<fs::File> {
+        match &mut self.file {
+            Some(f) => f,
+            None => unreachable!("an AtomicFile is written only before its commit"),
+        }
+    }
+
+    /// `result` as the error of writing this file.
+    pub(crate) fn check<T>(&self, result: std::io::Result<T>) -> Result<T, CliError> {
+        result.map_err(|source| CliError::Write {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
+    /// Appends `bytes`.
+    pub(crate) fn write_all(&mut self, bytes: &[u8]) -> Result<(), CliError> {
+        let r = self.writer().write_all(bytes);
+        self.check(r)
+    }
+
+    /// Flushes and syncs the temporary file, then renames it to the result's name.
+    pub(crate) fn commit(mut self) -> Result<(), CliError> {
+        let result = (|| {
+            let f = self.writer();
+            f.flush()?;
+            f.get_ref().sync_all()?;
+            fs::rename(&self.tmp, &self.path)
+        })();
+        if result.is_ok() {
+            self.file = None;
+            in_progress().retain(|p| p != &self.tmp);
+        }
+        // Else the drop removes the temporary file.
+        self.check(result)
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = fs::remove_file(&self.tmp);
+            in_progress().retain(|p| p != &self.tmp);
+        }
+    }
 }
 
 /// Refuses a result directory that exists as something else (a regular file): bad input, said

@@ -7,6 +7,7 @@ mod args;
 mod output;
 mod plots;
 mod scenario;
+mod stream;
 
 pub(crate) use args::GivenLoads;
 pub(crate) use args::sweep_error;
@@ -19,14 +20,17 @@ use std::time::Instant;
 
 use lumbar_anatomy::Subject;
 use lumbar_geom::si::UnitSystem;
+use lumbar_scenarios::lift::limits::Exceedances;
+use lumbar_scenarios::point::PointStatus;
 use lumbar_scenarios::sweep::SweepSpec;
 
 use crate::error::CliError;
 use crate::io;
 
 use self::args::{MAX_THREADS, argument, spec};
-use self::output::{Header, csv_rows, json_rows, json_text, write_streamed};
-use self::plots::plots;
+use self::output::{Header, RowFormat, json_text};
+use self::plots::{PlotGrid, plots};
+use self::stream::{Buffers, JSON_HOLD_BYTES, Points, stream_points};
 
 /// Runs `lumbar sweep`.
 pub(crate) fn run(args: &SweepArgs) -> Result<(), CliError> {
@@ -116,79 +120,72 @@ pub(crate) fn run_grid(grid: &Grid<'_>) -> Result<(), CliError> {
         bar
     });
     let started = Instant::now();
-    let progress = |n: usize| {
+    io::create_dir(out)?;
+    let format = RowFormat {
+        subject,
+        units,
+        given: given_loads.as_ref(),
+        total,
+    };
+    let head = |counts: [usize; 5], qp_solves: usize| {
+        let header = Header::new(
+            spec,
+            (subject, subject_name),
+            (counts, qp_solves),
+            units,
+            given_loads.as_ref(),
+        );
+        format!(
+            "{},\n\"points\": [\n",
+            json_text(&header).trim_end_matches('}')
+        )
+    };
+    // A grid whose points.json may outgrow the hold writes its rows before its head is known.
+    let estimate =
+        (total > JSON_HOLD_BYTES / 2048).then(|| pool.install(|| stream::estimate(subject, spec)));
+    let buffers = Buffers::default();
+    let on_row = |n: usize| {
         if let Some(b) = &bar {
             b.inc(n as u64);
         }
     };
-    let result = pool
-        .install(|| lumbar_scenarios::sweep::run(subject, spec, &progress))
-        .map_err(|e| sweep_error(e, scenario))?;
+    let points = Points {
+        dir: out,
+        spec,
+        format,
+        head: &head,
+        json_hold: JSON_HOLD_BYTES,
+        estimate,
+        on_row: &on_row,
+    };
+    let sink = pool
+        .install(|| stream_points(&points, &buffers))
+        .map_err(|e| sweep_error(e, scenario))??;
     let computed = started.elapsed();
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    // The write of a big grid takes seconds: a spinner says what is going on meanwhile.
-    let writing = bar.is_some().then(|| {
-        let s = indicatif::ProgressBar::new_spinner();
-        s.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{elapsed_precise} {spinner} writing points.csv, points.json and the heatmaps ({msg})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
-        );
-        s.set_message(format!("{total} points"));
-        s.enable_steady_tick(std::time::Duration::from_millis(120));
-        s
-    });
 
-    // Everything is computed before the first file is written.
-    let plots = plots(&result, units, given_loads.as_ref()).map_err(|p| argument("--out", p))?;
-    let header = Header::new(
-        spec,
-        (subject, subject_name),
-        &result,
-        units,
-        given_loads.as_ref(),
-    );
-    let head = format!(
-        "{},\n\"points\": [\n",
-        json_text(&header).trim_end_matches('}')
-    );
-    io::create_dir(out)?;
-    // The two big files are formatted (row by row, in parallel) and written side by side.
-    let (csv, json) = pool.install(|| {
-        rayon::join(
-            || {
-                let rows = csv_rows(&result, subject, units, given_loads.as_ref());
-                write_streamed(
-                    &out.join("points.csv"),
-                    &output::csv_header(subject, units, given_loads.as_ref()),
-                    &rows,
-                    "",
-                )
-            },
-            || {
-                let rows = json_rows(&result, subject, units, given_loads.as_ref());
-                write_streamed(&out.join("points.json"), &head, &rows, "\n]}\n")
-            },
-        )
-    });
-    csv?;
-    json?;
+    // Nothing is renamed to a result's name before every file is whole.
+    let plot_grid = PlotGrid {
+        loads_lb: &spec.loads_lb,
+        angles_deg: &spec.angles_deg,
+        tally: &sink.totals,
+    };
+    let plots = plots(&plot_grid, units, given_loads.as_ref()).map_err(|p| argument("--out", p))?;
+    let (counts, qp_solves) = (sink.totals.counts, sink.totals.qp_solves);
+    let totals = sink.finish(&head(counts, qp_solves), "\n]}\n")?;
     for (name, svg) in &plots {
         io::write_atomic(&out.join(name), svg.as_bytes())?;
     }
-    let (limits_text, limits_json) = limits_summary(&result);
+    let (limits_text, limits_json) =
+        limits_summary(totals.exceedances.unwrap_or_else(|| Exceedances::of([])));
     io::write_atomic(&out.join("summary.json"), limits_json.as_bytes())?;
     let written = started.elapsed();
-    if let Some(s) = writing {
-        s.finish_and_clear();
-    }
 
-    let counts: Vec<String> = result
-        .counts()
+    let counts: Vec<String> = PointStatus::ALL
         .iter()
+        .zip(counts)
         .filter(|(_, n)| *n > 0)
         .map(|(s, n)| format!("{n} {}", s.name()))
         .collect();
@@ -199,8 +196,8 @@ pub(crate) fn run_grid(grid: &Grid<'_>) -> Result<(), CliError> {
         spec.loads_lb.len(),
         spec.angles_deg.len(),
         counts.join(", "),
-        result.qp_solves(),
-        result.qp_solves() as f64 / total.max(1) as f64,
+        qp_solves,
+        qp_solves as f64 / total.max(1) as f64,
         total as f64 / secs.max(1e-9) / threads as f64,
         (written - computed).as_secs_f64(),
         plots.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ") + ", summary.json",
@@ -211,14 +208,7 @@ pub(crate) fn run_grid(grid: &Grid<'_>) -> Result<(), CliError> {
 
 /// The grid held against the limits of `lumbar lift`'s summary: the share of the points
 /// with values over each (a clause of the summary line on stderr, and `summary.json`).
-fn limits_summary(run: &lumbar_scenarios::sweep::SweepRun) -> (String, String) {
-    use lumbar_scenarios::lift::limits::Exceedances;
-    let e = Exceedances::of(
-        run.points
-            .iter()
-            .filter_map(|p| p.result.values())
-            .map(|v| &v.fields),
-    );
+fn limits_summary(e: Exceedances) -> (String, String) {
     let shares: Vec<String> = e
         .limits
         .iter()

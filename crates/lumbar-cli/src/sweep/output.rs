@@ -1,8 +1,8 @@
-//! points.csv and points.json: one row per grid point, formatted in parallel, written
-//! atomically.
+//! points.csv and points.json: one row per grid point, each load row formatted on the thread
+//! that computed it and appended to the files in load order as soon as it is the next one
+//! (`Sink`), the files written atomically.
 
 use std::io::Write as _;
-use std::path::Path;
 
 use lumbar_anatomy::Subject;
 use lumbar_geom::si::{Quantity, UnitSystem};
@@ -10,31 +10,16 @@ use lumbar_scenarios::forces::{muscle_names, strand_names};
 use lumbar_scenarios::point::PointStatus;
 use lumbar_scenarios::response::describe;
 use lumbar_scenarios::scenario::Reaction;
-use lumbar_scenarios::sweep::{Alpha0, Axis, Start, SweepPoint, SweepRun, SweepSpec};
+#[cfg(test)]
+use lumbar_scenarios::sweep::SweepRun;
+use lumbar_scenarios::sweep::{Alpha0, Axis, Start, SweepPoint, SweepSpec};
 use lumbar_scenarios::units::{Fields, FieldsOrNull, ForceFields, Named, columns, force_columns};
+#[cfg(test)]
 use rayon::prelude::*;
 use serde::Serialize;
 
 use super::args::{GivenLoads, LoadUnit};
-use crate::error::CliError;
-use crate::io::{self, csv_quote};
-
-/// Writes a head, the chunks and a tail atomically (`io::write_atomic_with`), without holding
-/// the whole file in memory twice.
-pub(super) fn write_streamed(
-    path: &Path,
-    head: &str,
-    chunks: &[Vec<u8>],
-    tail: &str,
-) -> Result<(), CliError> {
-    io::write_atomic_with(path, |f| {
-        f.write_all(head.as_bytes())?;
-        for c in chunks {
-            f.write_all(c)?;
-        }
-        f.write_all(tail.as_bytes())
-    })
-}
+use crate::io::csv_quote;
 
 /// The inputs, written at the head of points.json, in the output's units.
 #[derive(Serialize)]
@@ -198,7 +183,7 @@ impl<'a> Header<'a> {
     pub(super) fn new(
         spec: &'a SweepSpec,
         (subject, name): (&Subject, &'a str),
-        run: &SweepRun,
+        (counts, qp_solves): ([usize; 5], usize),
         units: UnitSystem,
         given: Option<&GivenLoads>,
     ) -> Self {
@@ -228,8 +213,8 @@ impl<'a> Header<'a> {
             reaction: &spec.reaction,
             start: spec.start,
             enforce_max_stress: spec.enforce_max_stress,
-            counts: run.counts().into_iter().collect(),
-            qp_solves: run.qp_solves(),
+            counts: PointStatus::ALL.into_iter().zip(counts).collect(),
+            qp_solves,
         }
     }
 }
@@ -310,7 +295,38 @@ fn json_point<'a>(
     }
 }
 
-/// The rows of the grid, one string per load row (formatted in parallel, joined in order).
+/// How the rows are formatted: for which subject, in which units, with the loads as given.
+#[derive(Clone, Copy)]
+pub(super) struct RowFormat<'a> {
+    pub(super) subject: &'a Subject,
+    pub(super) units: UnitSystem,
+    pub(super) given: Option<&'a GivenLoads>,
+    /// Points in the grid: the grid's last point is the one JSON point with no comma after it.
+    pub(super) total: usize,
+}
+
+impl RowFormat<'_> {
+    /// Appends load row `i`'s lines of points.csv to `csv` and its points of points.json to
+    /// `json`.
+    pub(super) fn row(&self, i: usize, row: &[SweepPoint], csv: &mut Vec<u8>, json: &mut Vec<u8>) {
+        let n = row.len();
+        for (j, p) in row.iter().enumerate() {
+            csv_point(csv, (i, p), self.subject, self.units, self.given);
+            // Plain data with string keys and finite numbers serialises.
+            let _ = serde_json::to_writer(
+                &mut *json,
+                &json_point((i, p), self.subject, self.units, self.given),
+            );
+            if i * n + j + 1 < self.total {
+                json.extend_from_slice(b",\n");
+            }
+        }
+    }
+}
+
+/// The rows of a collected grid, one string per load row: the reference the streamed rows are
+/// tested against.
+#[cfg(test)]
 pub(super) fn json_rows(
     run: &SweepRun,
     subject: &Subject,
@@ -444,6 +460,8 @@ fn csv_point(
     s.push(b'\n');
 }
 
+/// The CSV rows of a collected grid, one string per load row (see [`json_rows`]).
+#[cfg(test)]
 pub(super) fn csv_rows(
     run: &SweepRun,
     subject: &Subject,

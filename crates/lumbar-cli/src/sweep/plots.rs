@@ -1,12 +1,11 @@
 //! The sweep's SVG heatmaps, with the NIOSH compression limits drawn on them.
 
-use lumbar_scenarios::point::PointStatus;
-use lumbar_scenarios::response::PointFields;
-use lumbar_scenarios::sweep::SweepRun;
+use lumbar_scenarios::sweep::Axis;
 
 use lumbar_geom::si::{Quantity, UnitSystem};
 
 use super::args::GivenLoads;
+use super::stream::Tally;
 use crate::heatmap::{Contour, Heatmap};
 
 use lumbar_scenarios::lift::limits::{NIOSH_ACTION_LIMIT, NIOSH_MAXIMUM_PERMISSIBLE};
@@ -31,14 +30,18 @@ fn niosh_contours() -> Vec<Contour> {
 
 /// The load axis of the heatmaps: the loads as given in kg or N, else in the output's force
 /// unit; with its label.
-fn load_axis(run: &SweepRun, units: UnitSystem, given: Option<&GivenLoads>) -> (Vec<f64>, String) {
+fn load_axis(
+    grid: &PlotGrid<'_>,
+    units: UnitSystem,
+    given: Option<&GivenLoads>,
+) -> (Vec<f64>, String) {
     match given {
         Some(g) => (
             g.axis.values(),
             format!("load in the hands ({})", g.unit.symbol()),
         ),
         None => (
-            run.loads_lb
+            grid.loads_lb
                 .values()
                 .into_iter()
                 .map(|x| Quantity::Force.convert(units, x))
@@ -48,45 +51,39 @@ fn load_axis(run: &SweepRun, units: UnitSystem, given: Option<&GivenLoads>) -> (
     }
 }
 
+/// What the heatmaps show: the grid's axes and, per point in load-major order, the numbers
+/// of its [`Tally`].
+pub(super) struct PlotGrid<'a> {
+    pub(super) loads_lb: &'a Axis,
+    pub(super) angles_deg: &'a Axis,
+    pub(super) tally: &'a Tally,
+}
+
 /// The two heatmaps in the output's units (`--units`; the load axis as given), with the
 /// NIOSH compression contours on both.
 pub(super) fn plots(
-    run: &SweepRun,
+    grid: &PlotGrid<'_>,
     units: UnitSystem,
     given: Option<&GivenLoads>,
 ) -> Result<Vec<(&'static str, String)>, String> {
-    let (nl, na) = (run.loads_lb.len(), run.angles_deg.len());
-    let grid = |f: &dyn Fn(&PointFields) -> f64| -> Vec<Option<f64>> {
-        run.points
-            .iter()
-            .map(|p| p.result.outcome.values().map(|v| f(&v.fields)))
-            .collect()
-    };
+    let (nl, na) = (grid.loads_lb.len(), grid.angles_deg.len());
     // The contours are levels of the compression in lb, whatever the colours show.
-    let compression_lb = grid(&|f| f.compression_lb[4]);
-    let compression = grid(&|f| Quantity::Force.convert(units, f.compression_lb[4]));
-    let activity = grid(&|f| {
-        let k = f
-            .activity_psi
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        Quantity::Stress.convert(units, k)
-    });
-    let (xs, x_label) = load_axis(run, units, given);
+    let compression_lb = grid.tally.compression_lb.clone();
+    let compression: Vec<Option<f64>> = compression_lb
+        .iter()
+        .map(|c| c.map(|x| Quantity::Force.convert(units, x)))
+        .collect();
+    let activity = grid.tally.activity.clone();
+    let (xs, x_label) = load_axis(grid, units, given);
     let base = |title: &str, values: Vec<Option<f64>>, unit: &str| Heatmap {
         title: title.to_owned(),
         x_label: x_label.clone(),
         y_label: "flexion angle ALPHA (deg)".into(),
         value_label: unit.to_owned(),
         xs: xs.clone(),
-        ys: run.angles_deg.values(),
+        ys: grid.angles_deg.values(),
         values,
-        marked: run
-            .points
-            .iter()
-            .map(|p| p.result.outcome.status() == PointStatus::NotEqualised)
-            .collect(),
+        marked: grid.tally.not_equalised.clone(),
         marked_label: "not equalised (the scan point closest to the spread)".into(),
         contour_values: compression_lb.clone(),
         contours: niosh_contours(),
