@@ -232,6 +232,61 @@ pub(super) struct Sink<'a> {
     buffers: &'a Buffers,
     /// The head of points.json for given counts and QP solves.
     head: &'a (dyn Fn([usize; 5], usize) -> String + Sync),
+    flusher: Flusher,
+}
+
+/// Bytes written between two nudges of the [`Flusher`].
+const FLUSH_EVERY_BYTES: usize = 64 << 20;
+
+/// A thread that syncs the files being written whenever it is nudged, so that the disk writes
+/// them while the grid computes and the sync before the rename has little left to do (a big
+/// grid writes over a gigabyte). Its syncs are only early starts: errors are left for the final
+/// sync to report.
+struct Flusher {
+    nudge: Option<std::sync::mpsc::SyncSender<()>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+    unflushed: usize,
+}
+
+impl Flusher {
+    fn start(files: Vec<std::fs::File>) -> Flusher {
+        let (nudge, nudged) = std::sync::mpsc::sync_channel::<()>(1);
+        let thread = std::thread::Builder::new()
+            .name("sweep-flusher".into())
+            .spawn(move || {
+                while nudged.recv().is_ok() {
+                    for f in &files {
+                        let _ = f.sync_data();
+                    }
+                }
+            })
+            .ok();
+        Flusher {
+            nudge: thread.as_ref().map(|_| nudge),
+            thread,
+            unflushed: 0,
+        }
+    }
+
+    /// Counts `n` bytes written, and nudges the thread every [`FLUSH_EVERY_BYTES`].
+    fn wrote(&mut self, n: usize) {
+        self.unflushed += n;
+        if self.unflushed >= FLUSH_EVERY_BYTES {
+            self.unflushed = 0;
+            if let Some(tx) = &self.nudge {
+                // Full: a sync is pending, which covers these bytes too.
+                let _ = tx.try_send(());
+            }
+        }
+    }
+
+    /// Stops the thread, after its sync in progress.
+    fn stop(&mut self) {
+        self.nudge = None;
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
 }
 
 impl<'a> Sink<'a> {
@@ -245,9 +300,16 @@ impl<'a> Sink<'a> {
     ) -> Result<Self, CliError> {
         let mut csv = AtomicFile::create(&dir.join("points.csv"))?;
         csv.write_all(csv_header.as_bytes())?;
+        let mut json = JsonStream::create(&dir.join("points.json"), json_hold)?;
+        // Without clones the files are synced at the end only.
+        let clones = [csv.writer(), json.file.writer()]
+            .iter()
+            .filter_map(|w| w.get_ref().try_clone().ok())
+            .collect();
         Ok(Sink {
+            flusher: Flusher::start(clones),
             csv,
-            json: JsonStream::create(&dir.join("points.json"), json_hold)?,
+            json,
             totals: Tally::default(),
             rows_done: 0,
             rows,
@@ -270,6 +332,7 @@ impl<'a> Sink<'a> {
             Some((counts, qp_solves)) => head(counts, qp_solves),
             None => head(t.counts.map(scale), scale(t.qp_solves)),
         })?;
+        self.flusher.wrote(row.csv.len() + row.json.len());
         self.buffers.give(row.csv);
         self.buffers.give(row.json);
         Ok(())
@@ -279,8 +342,13 @@ impl<'a> Sink<'a> {
     /// renames them to their names: points.csv first.
     pub(super) fn finish(self, head: &str, tail: &str) -> Result<Tally, CliError> {
         let Sink {
-            csv, json, totals, ..
+            csv,
+            json,
+            totals,
+            mut flusher,
+            ..
         } = self;
+        flusher.stop();
         let json = json.finish(head, tail)?;
         let (csv, json) = std::thread::scope(|s| {
             let csv = s.spawn(|| sync(csv));
