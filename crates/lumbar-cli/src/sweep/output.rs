@@ -266,19 +266,40 @@ fn forces_of(
     (ForceFields::new(forces.as_ref(), units, false), warnings)
 }
 
+/// What both files write of a point, computed once for both: its forces and warnings in the
+/// output's units, and the names of its active constraints.
+struct PointText {
+    forces: ForceFields,
+    warnings: Option<Vec<String>>,
+    active: Option<Vec<String>>,
+}
+
+impl PointText {
+    fn of(p: &SweepPoint, subject: &Subject, units: UnitSystem) -> Self {
+        let (forces, warnings) = forces_of(p, subject, units);
+        PointText {
+            forces,
+            warnings,
+            active: p
+                .result
+                .values()
+                .map(|v| v.active.iter().map(|&k| describe(k)).collect()),
+        }
+    }
+}
+
 /// Point `p` of load `i`.
 fn json_point<'a>(
     (i, p): (usize, &'a SweepPoint),
-    subject: &Subject,
+    text: PointText,
     units: UnitSystem,
     given: Option<&GivenLoads>,
 ) -> JsonPoint<'a> {
     let v = p.result.outcome.values();
-    let (forces, warnings) = forces_of(p, subject, units);
     let (load, given_load) = load_fields(p, i, units, given);
     JsonPoint {
-        forces,
-        warnings,
+        forces: text.forces,
+        warnings: text.warnings,
         load,
         given_load,
         flexion_deg: p.flexion_deg,
@@ -289,7 +310,7 @@ fn json_point<'a>(
         spread: v.and_then(|v| v.spread),
         fields: FieldsOrNull::new(v.map(|v| &v.fields), units),
         objective: v.map(|v| v.objective),
-        active_constraints: v.map(|v| v.active.iter().map(|&k| describe(k)).collect()),
+        active_constraints: text.active,
         qp_solves: p.result.qp_solves,
         from_neighbour: p.result.from_neighbour,
     }
@@ -311,11 +332,12 @@ impl RowFormat<'_> {
     pub(super) fn row(&self, i: usize, row: &[SweepPoint], csv: &mut Vec<u8>, json: &mut Vec<u8>) {
         let n = row.len();
         for (j, p) in row.iter().enumerate() {
-            csv_point(csv, (i, p), self.subject, self.units, self.given);
+            let text = PointText::of(p, self.subject, self.units);
+            csv_point(csv, (i, p), &text, self.subject, self.given);
             // Plain data with string keys and finite numbers serialises.
             let _ = serde_json::to_writer(
                 &mut *json,
-                &json_point((i, p), self.subject, self.units, self.given),
+                &json_point((i, p), text, self.units, self.given),
             );
             if i * n + j + 1 < self.total {
                 json.extend_from_slice(b",\n");
@@ -342,7 +364,8 @@ pub(super) fn json_rows(
             let mut s = Vec::with_capacity(row.len() * 1500);
             for (j, p) in row.iter().enumerate() {
                 // Plain data with string keys and finite numbers serialises.
-                let _ = serde_json::to_writer(&mut s, &json_point((i, p), subject, units, given));
+                let text = PointText::of(p, subject, units);
+                let _ = serde_json::to_writer(&mut s, &json_point((i, p), text, units, given));
                 if i * n + j + 1 < total {
                     s.extend_from_slice(b",\n");
                 }
@@ -401,10 +424,11 @@ fn number(s: &mut Vec<u8>, x: f64) {
 fn csv_point(
     s: &mut Vec<u8>,
     (i, p): (usize, &SweepPoint),
+    text: &PointText,
     subject: &Subject,
-    units: UnitSystem,
     given: Option<&GivenLoads>,
 ) {
+    let units = text.forces.units;
     let (load, given_load) = load_fields(p, i, units, given);
     for x in [load.value, p.flexion_deg, p.alpha0_deg] {
         number(s, x);
@@ -429,15 +453,14 @@ fn csv_point(
             }
             s.push(b',');
             number(s, v.objective);
-            let active: Vec<String> = v.active.iter().map(|&k| describe(k)).collect();
+            let active = text.active.as_deref().unwrap_or_default();
             let _ = write!(s, ",{}", csv_quote(&active.join("; ")));
         }
         // within_thesis_range, spread, 47 fields, objective, active_constraints: empty.
         None => s.extend_from_slice(",".repeat(2 + 47 + 2).as_bytes()),
     }
     let _ = write!(s, ",{},{}", p.result.qp_solves, p.result.from_neighbour);
-    let (forces, warnings) = forces_of(p, subject, units);
-    match forces.arrays() {
+    match text.forces.arrays() {
         Some(arrays) => {
             for &x in arrays.iter().flat_map(|a| a.iter()) {
                 s.push(b',');
@@ -450,7 +473,7 @@ fn csv_point(
         }
     }
     s.push(b',');
-    if let Some(w) = warnings.filter(|w| !w.is_empty()) {
+    if let Some(w) = text.warnings.as_ref().filter(|w| !w.is_empty()) {
         s.extend_from_slice(csv_quote(&w.join("; ")).as_bytes());
     }
     if let Some(g) = given_load {
@@ -474,7 +497,8 @@ pub(super) fn csv_rows(
         .map(|(i, row)| {
             let mut s = Vec::with_capacity(row.len() * 1100);
             for p in row {
-                csv_point(&mut s, (i, p), subject, units, given);
+                let text = PointText::of(p, subject, units);
+                csv_point(&mut s, (i, p), &text, subject, given);
             }
             s
         })

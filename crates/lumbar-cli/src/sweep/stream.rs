@@ -418,7 +418,7 @@ pub(super) fn stream_points<'a>(
 }
 
 /// Rows [`estimate`] computes.
-const SAMPLE_ROWS: usize = 16;
+const SAMPLE_ROWS: usize = 8;
 
 /// The counts and QP solves of the whole grid, estimated from [`SAMPLE_ROWS`] rows spread
 /// evenly over the loads (computed here and again in their turn: a few percent of the work of
