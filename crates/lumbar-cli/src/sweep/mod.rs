@@ -121,12 +121,7 @@ pub(crate) fn run_grid(grid: &Grid<'_>) -> Result<(), CliError> {
     });
     let started = Instant::now();
     io::create_dir(out)?;
-    let format = RowFormat {
-        subject,
-        units,
-        given: given_loads.as_ref(),
-        total,
-    };
+    let format = RowFormat::new(subject, units, given_loads.as_ref(), total);
     let head = |counts: [usize; 5], qp_solves: usize| {
         let header = Header::new(
             spec,

@@ -385,10 +385,10 @@ pub(super) fn stream_points<'a>(
     p: &Points<'a>,
     buffers: &'a Buffers,
 ) -> Result<Result<Sink<'a>, CliError>, lumbar_scenarios::sweep::SweepError> {
-    let f = p.format;
+    let f = &p.format;
     let mut sink = match Sink::create(
         p.dir,
-        &csv_header(f.subject, f.units, f.given),
+        &csv_header(f.subject(), f.units(), f.given()),
         p.spec.loads_lb.len(),
         (p.json_hold, p.estimate),
         buffers,
@@ -399,7 +399,7 @@ pub(super) fn stream_points<'a>(
     };
     let window = 2 * rayon::current_num_threads() + 2;
     let streamed = sweep::run_streamed(
-        f.subject,
+        f.subject(),
         p.spec,
         window,
         &|i, row| {
@@ -409,7 +409,7 @@ pub(super) fn stream_points<'a>(
             RowText {
                 csv,
                 json,
-                tally: Tally::of(&row, f.units),
+                tally: Tally::of(&row, f.units()),
             }
         },
         &mut |_, row| sink.take(row),
@@ -535,12 +535,7 @@ mod tests {
         let points = Points {
             dir,
             spec: &spec,
-            format: RowFormat {
-                subject: &subject,
-                units: UnitSystem::Thesis,
-                given: None,
-                total: 25,
-            },
+            format: RowFormat::new(&subject, UnitSystem::Thesis, None, 25),
             head: &headf,
             json_hold,
             estimate,
@@ -629,12 +624,7 @@ mod tests {
         let dir = fresh("error");
         let headf = |c: [usize; 5], q: usize| head(&subject, &spec, c, q);
         let buffers = Buffers::default();
-        let f = RowFormat {
-            subject: &subject,
-            units: UnitSystem::Thesis,
-            given: None,
-            total: 25,
-        };
+        let f = RowFormat::new(&subject, UnitSystem::Thesis, None, 25);
         let mut sink = Sink::create(&dir, "h\n", 5, (1, None), &buffers, &headf).unwrap();
         let r = sweep::run_streamed(
             &subject,
@@ -646,7 +636,7 @@ mod tests {
                 RowText {
                     csv,
                     json,
-                    tally: Tally::of(&row, f.units),
+                    tally: Tally::of(&row, f.units()),
                 }
             },
             &mut |i, row| {
