@@ -2,7 +2,8 @@
 //! (0 to 400 lb by 20) x 141 angles (0 to 70 deg by 0.5), ALPHA_0 from Table 8.1, on the
 //! reference subject. Peers side by side: the rows one after another on one thread with the
 //! neighbour start, the same with the full protocol at every point, and `sweep::run` (rows in
-//! parallel on rayon's global pool, one thread per core). The fixed-centers grid (one QP per
+//! parallel on rayon's global pool, one thread per core), and `sweep::run_streamed` on the same
+//! pool (the rows handed over in load order, a window of 6 rows). The fixed-centers grid (one QP per
 //! point) is the floor. With one ALPHA_0 for every load (29 deg), `sweep::run` flexes each
 //! angle once and shares the posture among the rows: measured on one thread beside the rows
 //! run one by one, which flex every point.
@@ -80,6 +81,30 @@ fn benches(c: &mut Criterion) {
             }
         });
     }
+    let streamed = spec(
+        Reaction::Equalise(Equalisation::default()),
+        Start::Neighbour,
+    );
+    let points = streamed.loads_lb.len() * streamed.angles_deg.len();
+    group.throughput(criterion::Throughput::Elements(points as u64));
+    group.bench_function("equalised_neighbour_streamed", |b| {
+        b.iter(|| {
+            let mut n = 0;
+            sweep::run_streamed(
+                &subject,
+                &streamed,
+                6,
+                &|_, row| row.len(),
+                &mut |_, len| {
+                    n += len;
+                    Ok::<(), ()>(())
+                },
+            )
+            .unwrap()
+            .unwrap();
+            n
+        })
+    });
     let points = one_alpha0.loads_lb.len() * one_alpha0.angles_deg.len();
     group.throughput(criterion::Throughput::Elements(points as u64));
     group.bench_function("fixed_centers_one_alpha0_rows_sequential", |b| {
