@@ -628,7 +628,7 @@ fn json_value<T: Serialize + ?Sized>(s: &mut Vec<u8>, value: &T) {
     let _ = serde_json::to_writer(&mut *s, value);
 }
 
-/// Point `p`'s object in points.json: the bytes `serde_json` writes for [`JsonPoint`] (every
+/// Point `p`'s object in points.json: the bytes `serde_json` writes for `JsonPoint` (every
 /// key, null where the point has no value), its numbers taken from `d`.
 fn json_point_text(
     s: &mut Vec<u8>,
