@@ -125,7 +125,7 @@
 //! A problem of at most 8 variables with no equalities and no fixed variables, whose `G` has
 //! its diagonal in `[2^-40, 2^40]` and whose rows need no scaling (every problem the model
 //! makes: 7 activities, `K >= 0`, 10 ligament rows) is first solved on stack arrays of
-//! compile-time size (`solver/small.rs`):
+//! compile-time size (`solver/small/`):
 //!
 //! * a warm start is checked directly: with the members' bounds fixing their variables, the
 //!   minimiser on the working set comes from the Cholesky factor of the free block `G_FF` and

@@ -1,0 +1,242 @@
+//! The small path: problems of at most [`MAX_N`] variables with inequality rows and bounds
+//! only (no equalities, no fixed variables) whose `G` and rows need no scaling, which is the
+//! shape of every problem the model makes (7 activities, `K >= 0`, 10 ligament rows). It works
+//! on stack arrays whose size the compiler knows, and it solves in one of two ways:
+//!
+//! * **A warm start is checked directly.** The minimiser on the given working set comes from
+//!   the reduced system of its free variables (the Cholesky factor of `G_FF`, then the
+//!   `t x t` Schur complement of its rows). If that point is feasible and every multiplier is
+//!   non-negative it is the optimum (0 iterations): the check of
+//!   [`ActiveSetSolver::solve_from`], at the cost of a factor of the free block only.
+//! * **Otherwise the dual active-set method of Goldfarb and Idnani (1983)** runs from the
+//!   unconstrained minimiser `-G^-1 c`, on the same representation as the general solver
+//!   (`J = L^-T Q`, `J'N = [R; 0]`, crate docs): add the most violated constraint, step in
+//!   `x` along `J2 J2'a` and in the multipliers along `-R^-1 J1'a` until it is active or a
+//!   member's multiplier reaches 0, and release that member. Every iterate is dual feasible,
+//!   so no phase 1 is needed. A strictly convex problem has one optimum: this is the point
+//!   appendix D's primal method reaches, from the other side.
+//!
+//! The answer is reported only after the verification every optimum passes (fresh residuals,
+//! `feasible_or_refined`'s criteria without the refinement). Anything else (`G` not positive
+//! definite, a conflict, the iteration cap, a failed check) leaves the problem to the general
+//! solver, which reports it: the small path never decides an outcome other than an optimum.
+
+use super::*;
+use crate::fixed::{MAX_N, dot_n, hessian_times_plus};
+
+mod dual;
+mod warm;
+
+/// The active set is a bit mask of the internal indices (rows, then lower, then upper bounds).
+const MAX_ROWS: usize = 128 - 2 * MAX_N;
+
+/// `objective_scale` leaves `G` as it is when its largest diagonal entry is within
+/// `[1 / BAND, BAND]`; the small path asks every diagonal entry to be.
+const BAND: f64 = (1u64 << 40) as f64;
+
+/// Whether `pb` takes the small path (checked before any work).
+pub(super) fn eligible(pb: &Problem) -> bool {
+    let n = pb.n();
+    (1..=MAX_N).contains(&n)
+        && pb.n_equalities() == 0
+        && pb.n_inequalities() <= MAX_ROWS
+        && pb.rows_in_band
+        && (0..n).all(|j| {
+            let d = pb.hessian[j * n + j];
+            pb.lower[j] < pb.upper[j] && (1.0 / BAND..=BAND).contains(&d)
+        })
+}
+
+/// `small::<N>(args)` for the problem's `N = n`.
+macro_rules! with_small_n {
+    ($n:expr, $f:ident($($arg:expr),*)) => {
+        match $n {
+            1 => $f::<1>($($arg),*),
+            2 => $f::<2>($($arg),*),
+            3 => $f::<3>($($arg),*),
+            4 => $f::<4>($($arg),*),
+            5 => $f::<5>($($arg),*),
+            6 => $f::<6>($($arg),*),
+            7 => $f::<7>($($arg),*),
+            8 => $f::<8>($($arg),*),
+            _ => None,
+        }
+    };
+}
+
+impl Workspace {
+    /// Solves an [`eligible`] problem on the small path and fills the results; false (the
+    /// results to be overwritten by the general solver) if it did not reach a verified
+    /// optimum.
+    pub(super) fn run_small(&mut self, pb: &Problem, st: &Settings, warm: &[ConstraintId]) -> bool {
+        self.prepare_small(pb);
+        let n = pb.n();
+        let Some(iterations) = with_small_n!(n, solve_small(self, pb, st, warm)) else {
+            return false;
+        };
+        self.out.iterations = iterations;
+        self.gradient_at_x(pb);
+        self.objective_from_gradient(pb);
+        self.out.multipliers_reported = true;
+        self.kkt_residuals(pb);
+        let members = self.out.working_set.iter().map(|&id| self.index_of(id));
+        // (an objective beyond f64 is the general solver's breakdown to report)
+        self.out.objective.is_finite()
+            && (self.out.kkt.primal <= st.feasibility_tolerance || self.verified_feasible(pb, st))
+            && self.active_at(pb, st, members)
+            && self.kkt_verified(pb)
+    }
+}
+
+/// Internal index `k`: row `k < mi`, lower bound of `x_{k - mi}`, upper bound of
+/// `x_{k - mi - N}` (as `-x_j >= -u_j`).
+#[derive(Clone, Copy)]
+enum Con {
+    Row(usize),
+    Lo(usize),
+    Up(usize),
+}
+
+struct Small<'a, const N: usize> {
+    pb: &'a Problem,
+    mi: usize,
+    /// The members, in `R`'s order, and their multipliers; `u[q]` is the multiplier of the
+    /// constraint being added.
+    act: [usize; N],
+    u: [f64; MAX_N + 1],
+    q: usize,
+    mask: u128,
+    x: [f64; N],
+}
+
+/// Solves on the small path: `Some(iterations)` with `x`, the multipliers, the working set and
+/// the residuals at `x`, from scratch, written to `ws`, or `None`.
+fn solve_small<const N: usize>(
+    ws: &mut Workspace,
+    pb: &Problem,
+    st: &Settings,
+    warm: &[ConstraintId],
+) -> Option<usize> {
+    let mut s = Small::<N> {
+        pb,
+        mi: pb.n_inequalities(),
+        act: [0; N],
+        u: [0.0; MAX_N + 1],
+        q: 0,
+        mask: 0,
+        x: [0.0; N],
+    };
+    let iterations = if !warm.is_empty() && s.warm(st, warm) {
+        0
+    } else {
+        s.q = 0;
+        s.mask = 0;
+        s.cold(st)?
+    };
+    if !s.x.iter().chain(&s.u[..s.q]).all(|v| v.is_finite()) {
+        return None;
+    }
+    // a bound in the working set holds exactly, as `finish` has it (a warm start's already do)
+    for &k in &s.act[..s.q] {
+        match s.con(k) {
+            Con::Lo(j) => s.x[j] = pb.lower[j],
+            Con::Up(j) => s.x[j] = pb.upper[j],
+            Con::Row(_) => {}
+        }
+    }
+    ws.it.x[..N].copy_from_slice(&s.x);
+    // the residuals at the reported x, as `Workspace::residuals` computes them (rows as
+    // `[f64; N]`; the verification reads them)
+    let rows = pb.ineq_normals.as_chunks::<N>().0;
+    for (i, (a, b)) in rows.iter().zip(&pb.ineq_lower).enumerate() {
+        ws.it.res[i] = dot_n(a, &s.x) - b;
+    }
+    for &j in &ws.cons.lo_idx {
+        ws.it.res[s.mi + j] = s.x[j] - pb.lower[j];
+    }
+    for &j in &ws.cons.up_idx {
+        ws.it.res[s.mi + N + j] = pb.upper[j] - s.x[j];
+    }
+    for c in 0..s.q {
+        let l = s.u[c];
+        match s.con(s.act[c]) {
+            Con::Row(i) => {
+                ws.out.mult_ineq[i] = l;
+                ws.out.working_set.push(ConstraintId::Inequality(i));
+            }
+            Con::Lo(j) => {
+                ws.out.mult_lo[j] = l;
+                ws.out.working_set.push(ConstraintId::Lower(j));
+            }
+            Con::Up(j) => {
+                ws.out.mult_up[j] = l;
+                ws.out.working_set.push(ConstraintId::Upper(j));
+            }
+        }
+    }
+    Some(iterations)
+}
+
+impl<const N: usize> Small<'_, N> {
+    fn con(&self, k: usize) -> Con {
+        if k < self.mi {
+            Con::Row(k)
+        } else if k < self.mi + N {
+            Con::Lo(k - self.mi)
+        } else {
+            Con::Up(k - self.mi - N)
+        }
+    }
+
+    fn row(&self, i: usize) -> &[f64; N] {
+        &self.pb.ineq_normals.as_chunks::<N>().0[i]
+    }
+
+    /// `a_k'x - b_k` at `x`.
+    fn slack(&self, k: usize, x: &[f64; N]) -> f64 {
+        match self.con(k) {
+            Con::Row(i) => dot_n(self.row(i), x) - self.pb.ineq_lower[i],
+            Con::Lo(j) => x[j] - self.pb.lower[j],
+            Con::Up(j) => self.pb.upper[j] - x[j],
+        }
+    }
+
+    /// The most violated constraint off the active set, by violation over `|a_k|`, counting
+    /// only violations above rounding (`CRASH_TINY (1 + |b| + |a| |x|)`, as the crash). An
+    /// infinite bound is never violated (`l - x = -inf`).
+    fn most_violated(&self) -> Option<usize> {
+        let pb = self.pb;
+        let mi = self.mi;
+        let xs = norm_inf(&self.x);
+        let mut best = None;
+        let mut worst = 0.0;
+        let rows = pb.ineq_normals.as_chunks::<N>().0;
+        for (i, ((a, &b), &norm)) in rows
+            .iter()
+            .zip(&pb.ineq_lower)
+            .zip(&pb.ineq_norms)
+            .enumerate()
+        {
+            let v = b - dot_n(a, &self.x);
+            if v > CRASH_TINY * (1.0 + b.abs() + norm * xs) && self.mask >> i & 1 == 0 {
+                let scaled = if norm > 0.0 { v / norm } else { v };
+                if scaled > worst {
+                    (worst, best) = (scaled, Some(i));
+                }
+            }
+        }
+        for j in 0..N {
+            let (lo, up, x) = (pb.lower[j], pb.upper[j], self.x[j]);
+            let v = lo - x;
+            if v > CRASH_TINY * (1.0 + lo.abs()) && v > worst && self.mask >> (mi + j) & 1 == 0 {
+                (worst, best) = (v, Some(mi + j));
+            }
+            let v = x - up;
+            if v > CRASH_TINY * (1.0 + up.abs()) && v > worst && self.mask >> (mi + N + j) & 1 == 0
+            {
+                (worst, best) = (v, Some(mi + N + j));
+            }
+        }
+        best
+    }
+}
