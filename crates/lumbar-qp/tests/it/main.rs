@@ -10,4 +10,5 @@ mod invalid;
 mod maros_meszaros;
 mod outcomes;
 mod properties;
+mod small_path;
 mod warm_start;
