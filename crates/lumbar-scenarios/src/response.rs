@@ -257,6 +257,9 @@ pub struct Responder {
     /// The last QP, updated in place for the next system.
     problem: Option<Problem>,
     working_set: Vec<ConstraintId>,
+    /// Scratch for the working set in the problem's order (kept to spare an allocation per
+    /// solve).
+    sorted: Vec<ConstraintId>,
     solves: usize,
     /// K_max per group when the QP holds K <= K_max.
     k_max_psi: Option<[f64; 7]>,
@@ -276,6 +279,7 @@ impl Responder {
                 .unwrap_or_else(|_| unreachable!("the default settings validate")),
             problem: None,
             working_set: Vec::new(),
+            sorted: Vec::new(),
             solves: 0,
             k_max_psi: None,
         }
@@ -434,11 +438,12 @@ impl Responder {
         let mult = self.qp.multipliers().to_owned();
         // in the problem's order (rows, then bounds), not in the order the solver met them:
         // the order of a working set is the algorithm's, not the model's
-        let mut ids = self.qp.working_set().to_vec();
-        ids.sort_unstable();
-        let mut active = Vec::with_capacity(ids.len());
-        let mut multipliers = Vec::with_capacity(ids.len());
-        for id in ids {
+        self.sorted.clear();
+        self.sorted.extend_from_slice(self.qp.working_set());
+        self.sorted.sort_unstable();
+        let mut active = Vec::with_capacity(self.sorted.len());
+        let mut multipliers = Vec::with_capacity(self.sorted.len());
+        for &id in &self.sorted {
             if let Some(kind) = kind_of(id) {
                 active.push(kind);
                 multipliers.push(mult.get(id).unwrap_or(0.0));
