@@ -25,7 +25,7 @@ use lumbar_anatomy::{Level, PerLevel, Subject};
 use lumbar_geom::{Angle, Pounds};
 use lumbar_qp::faer::{ColRef, MatRef};
 use lumbar_qp::{ActiveSetSolver, ConstraintId, Problem, Settings, Status};
-use lumbar_response::equalise::{Equalisation, equalise, fractions};
+use lumbar_response::equalise::{Equalisation, equalise_by_scan, fractions};
 use lumbar_response::response::{PreparedPosture, Responder};
 use lumbar_scenarios::REFERENCE_SUBJECT;
 use lumbar_scenarios::table_8_1;
@@ -101,12 +101,12 @@ fn flexion_walk(load_lb: f64) -> Vec<Problem> {
         .collect()
 }
 
-/// (b) The problems the equalisation makes at one posture (the row's load, 40 deg): the
-/// protocol of `lumbar reproduce table-8-1` (`Equalisation::within_disc`), its 13-point scan of
-/// the L1/L2 centre of reaction and the Illinois iteration from the bracket nearest the disc
-/// centre, re-run here so that each problem it solves can be kept (the same rule as
-/// `lumbar_response::equalise`; the count is checked against its `qp_solves`). Points where
-/// the statics or the QP has no answer are left out (the protocol steps over them too).
+/// (b) The problems the scan-and-bracket equalisation makes at one posture (the row's load,
+/// 40 deg): `Equalisation::within_disc`'s 13-point scan of the L1/L2 centre of reaction and
+/// the Illinois iteration from the bracket nearest the disc centre, re-run here so that each
+/// problem it solves can be kept (the rule of `lumbar_response::equalise_by_scan`, which
+/// `equalise` falls back on; the count is checked against its `qp_solves`). Points where the
+/// statics or the QP has no answer are left out (the protocol steps over them too).
 fn equalisation_sequence(load_lb: f64) -> Vec<Problem> {
     let (subject, weights, alpha0) = table_row(load_lb);
     let flexion = Angle::from_degrees(40.0);
@@ -179,7 +179,7 @@ fn equalisation_sequence(load_lb: f64) -> Vec<Problem> {
             side = -1;
         }
     }
-    let point = equalise(
+    let point = equalise_by_scan(
         &mut Responder::new(),
         &prepared,
         load,
@@ -190,7 +190,7 @@ fn equalisation_sequence(load_lb: f64) -> Vec<Problem> {
     .unwrap();
     assert_eq!(
         attempts, point.qp_solves,
-        "the bench's equalisation at {load_lb} lb made as many solves as `equalise`"
+        "the bench's equalisation at {load_lb} lb made as many solves as `equalise_by_scan`"
     );
     problems
 }
