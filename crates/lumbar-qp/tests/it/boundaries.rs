@@ -37,6 +37,28 @@ fn a_pivot_exactly_at_the_threshold_is_not_positive_definite() {
     }
 }
 
+/// Below the threshold the failed pivot's value is reported as found, on every size of G:
+/// the fixed-size kernels (n <= 8), the generic loop and faer's factorisation (n >= 24). G
+/// is diagonal, so the last pivot is its entry of half the threshold (up to the rounding of
+/// a square root and its square, when faer factorises).
+#[test]
+fn a_pivot_below_the_threshold_is_reported_with_its_value_on_every_path() {
+    for n in [2, 7, 12, 30] {
+        let mut d = vec![1.0; n];
+        d[n - 1] = 0.5 * PIVOT_TINY;
+        let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+        let status = s.solve(&diagonal(&d)).unwrap();
+        let Status::NotPositiveDefinite { pivot, value } = status else {
+            panic!("n = {n}: {status:?}")
+        };
+        assert_eq!(pivot, n - 1, "n = {n}");
+        assert!(
+            (value - 0.5 * PIVOT_TINY).abs() <= 4.0 * f64::EPSILON * 0.5 * PIVOT_TINY,
+            "n = {n}: {value:e}"
+        );
+    }
+}
+
 /// The threshold is relative to the largest diagonal entry wherever it sits: with the small
 /// pivot first and the entry of 1 last, the first pivot, half the threshold, fails.
 #[test]

@@ -68,6 +68,29 @@ fn the_report_has_the_contract_keys_in_order() {
     );
 }
 
+/// `Report::to_string_as` writes the format it is asked for: EXAMPLE's optimum, worked by
+/// hand (the projection of the unconstrained minimiser (1, 2.5) onto x0 + 2 x1 = 4 is
+/// (0.6, 1.7), with multiplier 0.8 on the row), read back from the JSON text by serde_json
+/// and from the TOML text by the toml crate.
+#[test]
+fn the_report_is_written_in_the_format_asked_for() {
+    let report = file::solve_report(EXAMPLE, Format::Json).unwrap();
+    let close = |v: f64, want: f64| (v - want).abs() < 1e-12;
+    let json: serde_json::Value =
+        serde_json::from_str(&report.to_string_as(Format::Json).unwrap()).unwrap();
+    assert_eq!(json["status"], "optimal");
+    assert!(close(json["x"][0].as_f64().unwrap(), 0.6), "{json}");
+    assert!(close(json["x"][1].as_f64().unwrap(), 1.7), "{json}");
+    let text = report.to_string_as(Format::Toml).unwrap();
+    let toml: toml::Table = text.parse().unwrap();
+    assert_eq!(toml["status"].as_str(), Some("optimal"), "{text}");
+    let x = toml["x"].as_array().unwrap();
+    assert!(close(x[0].as_float().unwrap(), 0.6), "{text}");
+    assert!(close(x[1].as_float().unwrap(), 1.7), "{text}");
+    let l = toml["multipliers"]["inequalities"].as_array().unwrap();
+    assert!(close(l[0].as_float().unwrap(), 0.8), "{text}");
+}
+
 #[test]
 fn toml_problems_use_inf_for_absent_bounds() {
     let toml_text = r#"

@@ -154,6 +154,29 @@ fn an_indefinite_hessian_is_an_outcome_with_its_pivot() {
     assert!(s.x().iter().all(|v| v.is_finite()));
 }
 
+/// The failed pivot and its value on every size of G (the fixed-size kernels, the generic
+/// loop, faer's factorisation from 24 variables): G is the identity but for the block
+/// [[1, 2], [2, 1]] in its last two rows, whose second pivot is 1 - 2 * 2 / 1 = -3 exactly.
+#[test]
+fn an_indefinite_hessian_reports_its_failed_pivot_on_every_path() {
+    for n in [2, 7, 12, 30] {
+        let mut g = lumbar_qp::faer::Mat::<f64>::identity(n, n);
+        g[(n - 2, n - 1)] = 2.0;
+        g[(n - 1, n - 2)] = 2.0;
+        let c = lumbar_qp::faer::Mat::<f64>::zeros(n, 1);
+        let p = Problem::new(g.as_ref(), c.col(0)).unwrap();
+        let status = solver().solve(&p).unwrap();
+        assert_eq!(
+            status,
+            Status::NotPositiveDefinite {
+                pivot: n - 1,
+                value: -3.0
+            },
+            "n = {n}"
+        );
+    }
+}
+
 #[test]
 fn the_iteration_limit_is_an_outcome_with_the_last_feasible_iterate() {
     let p = random_shape(7, 20, 0, 40, true);
