@@ -10,6 +10,7 @@ mod invalid;
 mod maros_meszaros;
 mod outcomes;
 mod owned;
+mod problem;
 mod properties;
 mod small_path;
 mod warm_start;
