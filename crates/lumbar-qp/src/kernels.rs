@@ -234,50 +234,81 @@ pub(crate) fn cholesky_inverse_small(
     }
 }
 
-/// The same two steps on fixed-size arrays for `n = N <= 8`: no bounds checks, loops the
-/// compiler unrolls. The thesis's 7x7 set-up is the one cubic step of a cold solve.
+/// The same two steps on fixed-size arrays for `n = N <= 8`, bit for bit: one column at a
+/// time, each a function of its constant index `K`, so that every loop has a trip count the
+/// compiler knows and is unrolled whole (no bounds checks, no loop control). The thesis's
+/// 7x7 set-up is the one cubic step of a cold solve.
 fn cholesky_inverse_fixed<const N: usize>(
-    l: &[f64],
+    g: &[f64],
     j: &mut [f64],
     threshold: f64,
 ) -> Result<(), NotPositiveDefinite> {
-    let mut a = [[0.0_f64; N]; N]; // a[column][row]
-    for (c, col) in a.iter_mut().enumerate() {
-        col.copy_from_slice(&l[c * N..c * N + N]);
+    let g = &g.as_chunks::<N>().0[..N];
+    let mut a = [[0.0_f64; N]; N]; // a[column][row], lower triangular
+    let out = &mut j.as_chunks_mut::<N>().0[..N];
+    macro_rules! columns {
+        ($($k:literal)*) => {
+            $(factor_column::<N, $k>(g, &mut a, threshold)?;)*
+            $(inverse_column::<N, $k>(&a, out);)*
+        };
     }
-    for k in 0..N {
-        for p in 0..k {
-            let lkp = a[p][k];
-            for i in k..N {
-                a[k][i] -= lkp * a[p][i];
-            }
-        }
-        let d = a[k][k];
-        if !(d.is_finite() && d > threshold) {
-            return Err(NotPositiveDefinite { pivot: k, value: d });
-        }
-        let s = d.sqrt();
-        let inv = 1.0 / s;
-        a[k][k] = s;
-        for i in (k + 1)..N {
-            a[k][i] *= inv;
-        }
-    }
-    let mut jm = [[0.0_f64; N]; N]; // jm[column][row], upper triangular
-    for k in 0..N {
-        for i in (0..=k).rev() {
-            let mut s = if i == k { 1.0 } else { 0.0 };
-            for m in (i + 1)..=k {
-                s -= a[i][m] * jm[k][m];
-            }
-            jm[k][i] = s / a[i][i];
-        }
-    }
-    // L itself is not needed after this (the caller keeps J only); write J back.
-    for c in 0..N {
-        j[c * N..c * N + N].copy_from_slice(&jm[c]);
-    }
+    columns!(0 1 2 3 4 5 6 7);
     Ok(())
+}
+
+/// Column `K` of the left-looking factor (`a[column][row]`, columns before `K` done).
+#[inline(always)]
+fn factor_column<const N: usize, const K: usize>(
+    g: &[[f64; N]],
+    a: &mut [[f64; N]; N],
+    threshold: f64,
+) -> Result<(), NotPositiveDefinite> {
+    if K >= N {
+        return Ok(());
+    }
+    let mut col = g[K];
+    for p in 0..K {
+        let lkp = a[p][K];
+        for i in K..N {
+            col[i] -= lkp * a[p][i];
+        }
+    }
+    let d = col[K];
+    if !(d.is_finite() && d > threshold) {
+        return Err(NotPositiveDefinite { pivot: K, value: d });
+    }
+    let s = d.sqrt();
+    let inv = 1.0 / s;
+    col[..K].fill(0.0);
+    col[K] = s;
+    for v in &mut col[K + 1..] {
+        *v *= inv;
+    }
+    a[K] = col;
+    Ok(())
+}
+
+/// Column `K` of `J = L^-T`: `L' j = e_K` by back substitution (row `i` of `L'` is column `i`
+/// of `L`), `j_i = (e_K - sum_{i < m <= K} L_mi j_m) / L_ii`.
+#[inline(always)]
+fn inverse_column<const N: usize, const K: usize>(a: &[[f64; N]; N], out: &mut [[f64; N]]) {
+    if K >= N {
+        return;
+    }
+    let mut col = [0.0_f64; N];
+    col[K] = 1.0 / a[K][K];
+    for i in (0..K).rev() {
+        let mut s = 0.0;
+        // (a loop of constant length whose test the unrolling folds: i is a constant in
+        // each copy of the loop around it)
+        for m in 0..N {
+            if m > i && m <= K {
+                s -= a[i][m] * col[m];
+            }
+        }
+        col[i] = s / a[i][i];
+    }
+    out[K] = col;
 }
 
 #[cfg(test)]
