@@ -151,8 +151,8 @@ impl Workspace {
         self.fac.tail2 = tail;
         if !(tail + head).is_finite() {
             // |J'a|^2 overflows: no decision taken from here on can be trusted, and `run`
-            // reports a breakdown (regression test
-            // `a_row_of_1e300_beside_a_hessian_of_condition_1e11_is_declined`).
+            // reports a breakdown, or solves again on rows scaled by powers of 2 (regression
+            // test `a_row_of_1e300_beside_a_hessian_of_condition_1e11_is_solved`).
             self.out.overflow = true;
             return false;
         }

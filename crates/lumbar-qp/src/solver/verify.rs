@@ -108,7 +108,7 @@ impl Workspace {
         let xs = self.x_scale(pb);
         members.all(|k| {
             let r = self.it.res[k].abs();
-            r <= ftol * self.rhs(pb, k).abs() + (ftol * xs) * self.cons.anorm[k]
+            r <= ftol * self.rhs(pb, k).abs() + (ftol * xs) * self.cons.anorm[k] && r.is_finite()
         })
     }
 
@@ -159,7 +159,11 @@ impl Workspace {
     ) -> bool {
         let ftol = st.feasibility_tolerance;
         let b = self.rhs(pb, k).abs();
-        violation <= ftol * b || violation <= ftol * (b + self.terms(pb, k))
+        // a scale past f64's range certifies nothing: a residual that overflowed to -inf
+        // would pass an infinite tolerance (regression test
+        // `a_row_of_1e300_whose_value_overflows_at_the_answer_is_not_misreported`)
+        let tol = ftol * (b + self.terms(pb, k));
+        violation <= ftol * b || (tol.is_finite() && violation <= tol)
     }
 
     /// Whether the multipliers' signs, stationarity and complementarity (`finish`'s `kkt`,
@@ -202,16 +206,15 @@ impl Workspace {
         }
         let mut cscale = 0.0_f64;
         for &id in &self.out.working_set {
-            let (l, row, b) = self.member(pb, id);
+            let (l, row, b, anorm) = self.member(pb, id);
             let signed = l;
             let l = l.abs();
-            let anorm = match row {
+            match row {
                 Some(a) => {
                     for (s, a) in self.fac.hh[..n].iter_mut().zip(a) {
                         *s += l * a.abs();
                     }
                     axpy(-signed, a, &mut self.it.dk[..n]);
-                    self.cons.anorm[self.index_of(id)]
                 }
                 None => {
                     let j = bound_variable(id);
@@ -221,18 +224,18 @@ impl Workspace {
                         ConstraintId::Upper(_) => self.it.dk[j] += signed,
                         _ => self.it.dk[j] -= signed,
                     }
-                    1.0
                 }
-            };
+            }
             cscale = cscale.max(l * (b.abs() + anorm * xmax));
         }
         let scale = &self.fac.hh[..n];
+        // (an infinite scale, as in `within_tolerance`, certifies nothing)
         let stationary = (0..n).all(|j| {
             let s = KKT_VERIFY * scale[j];
-            self.it.p[j].abs() <= s && self.it.dk[j].abs() <= s
+            s.is_finite() && self.it.p[j].abs() <= s && self.it.dk[j].abs() <= s
         });
         let signs = self.out.working_set.iter().all(|&id| {
-            let (l, row, _) = self.member(pb, id);
+            let (l, row, _, _) = self.member(pb, id);
             if l >= 0.0 || matches!(id, ConstraintId::Equality(_)) {
                 return true;
             }
@@ -335,7 +338,7 @@ impl Workspace {
                     .map(|(g, x)| (g * x).abs())
                     .sum::<f64>();
             for &id in &self.out.working_set {
-                if let (l, Some(a), _) = self.member(pb, id) {
+                if let (l, Some(a), _, _) = self.member(pb, id) {
                     h += (l * a[j]).abs();
                 }
             }
@@ -357,22 +360,26 @@ impl Workspace {
         residuals.certifies(cond, norm_inf(&self.it.x[..n]))
     }
 
-    /// A member's multiplier, its row (`None` for a bound) and right-hand side.
-    fn member<'a>(&self, pb: &'a Problem, id: ConstraintId) -> (f64, Option<&'a [f64]>, f64) {
+    /// A member's multiplier, its row (`None` for a bound), right-hand side and the norm of
+    /// its normal, all of `pb` (after a solve on scaled rows, `cons.anorm` holds the scaled
+    /// rows' norms, not `pb`'s).
+    fn member<'a>(&self, pb: &'a Problem, id: ConstraintId) -> (f64, Option<&'a [f64]>, f64, f64) {
         let n = self.n;
         match id {
             ConstraintId::Equality(e) => (
                 self.out.mult_eq[e],
                 Some(&pb.eq_normals[e * n..e * n + n]),
                 pb.eq_rhs[e],
+                pb.eq_norms[e],
             ),
             ConstraintId::Inequality(i) => (
                 self.out.mult_ineq[i],
                 Some(&pb.ineq_normals[i * n..i * n + n]),
                 pb.ineq_lower[i],
+                pb.ineq_norms[i],
             ),
-            ConstraintId::Lower(j) => (self.out.mult_lo[j], None, pb.lower[j]),
-            ConstraintId::Upper(j) => (self.out.mult_up[j], None, pb.upper[j]),
+            ConstraintId::Lower(j) => (self.out.mult_lo[j], None, pb.lower[j], 1.0),
+            ConstraintId::Upper(j) => (self.out.mult_up[j], None, pb.upper[j], 1.0),
         }
     }
 

@@ -179,19 +179,30 @@ fn a_blocking_row_that_looks_dependent_in_the_metric_of_g_is_not_crossed() {
 /// fuzz/seeds/qp_solve/breakdown-row-1e300-dependency-overflow: G = diag(0.27, 3.6e10)
 /// (condition 1.4e11) and the row -1e300 x0 + 2.1e5 x1 >= -4.1e5. In exact arithmetic the
 /// optimum has the working set {row 2}, x = (4.07e-295, 1.28e-14), objective -3.0e-18.
-/// Expected: that optimum or `NumericalBreakdown`; the rows are solved scaled by powers of 2
-/// (the dependency test of a row of 1e300 would overflow), and the answer found there does
-/// not pass the verification in the problem's own units: a `NumericalBreakdown`.
+/// Expected: that optimum or `NumericalBreakdown`. The rows are solved scaled by powers of 2
+/// (the dependency test of a row of 1e300 would overflow), and the answer found there passes
+/// the verification in the problem's own units (the complementarity measured with the row's
+/// own norm, 1e300): x = (6.3e-30, 1.2846857502682903e-14), within 5e-16 of |x*| from x*,
+/// the row active as a distance. (With the row stationary, x1 = -c1 / G11 to f64's precision:
+/// the multiplier, 1.8e-299, moves it by 1e-290 relative.)
 #[test]
-fn a_row_of_1e300_beside_a_hessian_of_condition_1e11_is_declined() {
+fn a_row_of_1e300_beside_a_hessian_of_condition_1e11_is_solved() {
     let text = r#"{"n": 2, "hessian": [[0.2656195956587883, 0.0], [0.0, 36247096803.81621]],
         "linear": [-17.986632891924415, -0.0004656612875245797],
         "inequalities": {"matrix": [[0.19697472462289722, 0.0], [0.0, 0.0], [-1e+300, 214224.65528092562]],
                          "lower": [0.0, -868849.5349459581, -406993.6985182547]}}"#;
     let p = lumbar_qp::file::problem_from_json(text).unwrap();
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
-    let status = s.solve(&p).unwrap();
-    open_gap(&s, status);
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    let x = s.x();
+    let x1 = 0.0004656612875245797 / 36247096803.81621;
+    assert!((x[1] / x1 - 1.0).abs() < 1e-12, "{x:?}");
+    // x0* = 4.07e-295: x0 within 1e-6 of |x*| = x1 from it
+    assert!((x[0] - 4.0699369851825745e-295).abs() <= 1e-6 * x1, "{x:?}");
+    assert_eq!(s.working_set(), &[ConstraintId::Inequality(2)]);
+    // the row as a distance, (a'x - b) / |a|, from the scaled row (1e300 x0 overflows nothing)
+    let distance = -x[0] + 214224.65528092562e-300 * x[1] + 406993.6985182547e-300;
+    assert!(distance.abs() <= 1e-6 * x1, "{distance:e}");
 }
 
 /// Whether every row holds at the solver's `x` to `tol` as a distance: `(b - a'x)+ / |a|_inf`
@@ -433,8 +444,7 @@ fn a_vertex_of_fixed_variables_on_a_nearly_singular_hessian_is_refined() {
 /// It is now formed as `ftol (1 + |b|) + (ftol |x|) |a|`, and the rejected optimum ends, after
 /// refinement and a restart, as a breakdown (the data reach 1e300).
 ///
-/// Later (finding 31): with rows scaled by powers of 2 to [1, 2) before the solve, the
-/// problem is solved: x4 + x5 = 1 (the row of 1e300 active), x1 = 1.3e8 from G11 = 4.7e-10,
+/// With rows scaled by powers of 2 to [1, 2) before the solve, the problem is solved: x4 + x5 = 1 (the row of 1e300 active), x1 = 1.3e8 from G11 = 4.7e-10,
 /// the target's Kuhn-Tucker check passed, every row feasible as a distance.
 #[test]
 fn a_verification_tolerance_that_overflowed_passes_no_infeasible_point() {
@@ -692,7 +702,7 @@ fn a_linear_term_of_1e300_held_by_a_row_is_not_a_wrong_optimum() {
     open_gap(&s, status);
 }
 
-/// fuzz/seeds/qp_solve/hessian-1e-300-row-1e-300 (the second 600 s run, there
+/// fuzz/seeds/qp_solve/hessian-1e-300-row-1e-300 (first named
 /// `open-breakdown-on-g-1e-300`): G = 1e-300 I, c = (1e-300, 0.952), the row
 /// 1e-300 (x0 + x1) >= 1e-300, x0 >= -0.945. The optimum fits f64: x0 = -x1 = 0.952 / 2e-300 = 4.76e299 (to
 /// within 1 of each other), multiplier 4.76e299. Reported `NumericalBreakdown`.
@@ -713,7 +723,7 @@ fn a_hessian_and_a_row_of_1e_300_are_solved() {
     assert_eq!(s.working_set(), &[ConstraintId::Inequality(0)]);
 }
 
-/// fuzz/seeds/qp_solve/iteration-limit-row-4e149 (the second 600 s run, there
+/// fuzz/seeds/qp_solve/iteration-limit-row-4e149 (first named
 /// `open-iteration-limit-minimise`): G with entries of 0.54 (nearly singular), a row with
 /// the coefficient 4.1e149 on x3 beside coefficients of 0.07-0.8, rows of norm 0.7.
 /// Reported `IterationLimit { phase: Minimise }` after 5,000 iterations.
@@ -735,7 +745,7 @@ fn a_row_of_4e149_beside_rows_of_1_does_not_cycle() {
     assert!(s.iterations() <= 10, "{} iterations", s.iterations());
 }
 
-/// fuzz/seeds/qp_solve/bound-member-1e58-off-beside-x-1e74 (a 600 s run of this session):
+/// fuzz/seeds/qp_solve/bound-member-1e58-off-beside-x-1e74:
 /// c2 = -2.9e76 drives x2 to 9.7e71 and x3 to -1.9e74 along the rows; x0 and x1 end on their
 /// bounds (-0.376 and -0.066). Reported `NumericalBreakdown`: x0 came out at -2e58, the
 /// rounding of |x| = 1e74 in `x = J1 R^-T b`, so the bounds in the working set were not
@@ -777,7 +787,7 @@ fn an_infeasible_bound_beside_x_of_1e12_is_not_optimal() {
     open_gap(&s, status);
 }
 
-/// fuzz/seeds/qp_solve/open-hessian-condition-1e9 (a 600 s run of this session): G with the
+/// fuzz/seeds/qp_solve/open-hessian-condition-1e9: G with the
 /// block [[0.5436, 0.5223], [0.5223, 0.5018]] (determinant 1e-10 of its entries' squares)
 /// beside diagonal entries of 4.7e-10, three rows. Its pivots prove only cond(G) > 1.1e9 (the
 /// target excuses breakdowns from 1e10). Measured: `NumericalBreakdown` (the answer should be
@@ -844,7 +854,7 @@ fn an_infeasible_equality_beside_a_linear_term_of_3e76_is_not_optimal() {
     open_gap(&s, status);
 }
 
-/// fuzz/seeds/qp_solve/residual-of-rows-1e300-overflows (this session's second 600 s run):
+/// fuzz/seeds/qp_solve/residual-of-rows-1e300-overflows:
 /// six variables, four rows with coefficients of 1e300, an optimum at |x| = 1.6e8. Reported
 /// `Optimal` with `kkt().primal` infinite: the rows were solved scaled to 1 (finding 31), but
 /// their residuals were then recomputed from the rows of 1e300, and `a'x` (1e300 x 1.6e8,
@@ -873,7 +883,7 @@ fn rows_of_1e300_beside_a_reduced_hessian_of_condition_5e9_are_declined() {
     );
 }
 
-/// fuzz/seeds/qp_solve/releases-cycle-hessian-pivot-1e-13 (this session's contract run, after
+/// fuzz/seeds/qp_solve/releases-cycle-hessian-pivot-1e-13 (a contract run, after
 /// 520 s): G with a pivot 1.3e-13 of its diagonal (just above the not-positive-definite
 /// threshold, 1e-14), two rows. Reported `IterationLimit { phase: Minimise }` after 5,000
 /// iterations: phase 2 cycled between the vertex of both rows, the minimiser on one row (at
@@ -1003,4 +1013,42 @@ fn a_row_of_1e300_whose_scaled_bound_underflows_is_not_misreported() {
     let p = lumbar_qp::file::problem_from_json(text).unwrap();
     let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
     assert_eq!(s.solve(&p).unwrap(), Status::NumericalBreakdown);
+}
+
+/// fuzz/seeds/qp_solve/open-wrong-optimum-row-1e300-overflows-at-x-1e76 (the strict target's
+/// exact judge): c1 = -2.9e76 pulls x1 towards 1e76, which the row 1e-300 (x0 + x2 + x3) - 1e300
+/// x1 >= 1e-300 forbids (it asks x1 <= about 1e-600). At the answer the solver gave, x1 = 4.5e76,
+/// the row's value is -4.5e376, past f64's range, and its feasibility tolerance, which scales
+/// with |a| |x|, was infinite too. Expected: an optimum that satisfies the row (x1 <= 0 up to
+/// 1e-6 of |x|), or `NumericalBreakdown`; never `Optimal` with the row violated. Measured:
+/// `NumericalBreakdown` on both paths (an infinite scale certifies nothing).
+/// Original failure (strict mode): `the working set's minimiser violates a constraint by inf
+/// in exact arithmetic`, small path.
+#[test]
+fn a_row_of_1e300_whose_value_overflows_at_the_answer_is_not_misreported() {
+    let text = r#"{"n": 4, "hessian": [[0.5182006930114514, 0.14173010422284216, 0.14173010422284216, 0.143393850779371], [0.14173010422284216, 0.6599307972342936, 0.14173010422284216, 0.28512395500221316], [0.14173010422284216, 0.14173010422284216, 0.6599284028907593, 0.28512275782538976], [0.143393850779371, 0.28512395500221316, 0.28512275782538976, 0.9467380292422619]], "linear": [0.014154411393289646, -2.8777739824985547e+76, -0.002502474003705417, -4.656612875245797e-10], "constant": 0.0, "inequalities": {"matrix": [[1e-300, -1e+300, 1e-300, 1e-300], [-0.29803921622132845, -0.29803921622132845, -0.29803921622132845, -0.2980573360333486], [-0.2980392185496349, -4.54811379525257e-06, -4.656612875245797e-10, -4.656612875245797e-10], [-4.656612875245797e-10, -4.656612875245797e-10, 0.31249999967985786, 1e-300]], "lower": [1e-300, -0.29803921622132845, -4.656612875245797e-10, -1e+300]}}"#;
+    let p = lumbar_qp::file::problem_from_json(text).unwrap();
+    for small_path in [true, false] {
+        let mut s = ActiveSetSolver::new(Settings {
+            small_path,
+            ..Settings::default()
+        })
+        .unwrap();
+        let status = s.solve(&p).unwrap();
+        if status == Status::Optimal {
+            let x = s.x();
+            let scale = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            assert!(
+                x[1] <= 1e-6 * scale,
+                "small path {small_path}: x1 = {:e} violates the row (|x| {scale:e})",
+                x[1]
+            );
+        } else {
+            assert_eq!(
+                status,
+                Status::NumericalBreakdown,
+                "small path {small_path}"
+            );
+        }
+    }
 }

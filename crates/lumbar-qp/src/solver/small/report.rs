@@ -100,7 +100,7 @@ impl<const N: usize> Small<'_, N> {
                     }
                     let (b, norm) = (pb.ineq_lower[i], pb.ineq_norms[i]);
                     cscale = cscale.max(la * (b.abs() + norm * xs));
-                    active &= r.abs() <= ftol * b.abs() + (ftol * xs) * norm;
+                    active &= r.abs() <= ftol * b.abs() + (ftol * xs) * norm && r.is_finite();
                     member_residual = member_residual.max(r.abs());
                     member_scale = member_scale.max(b.abs() + terms);
                     member_rows += 1;
@@ -131,7 +131,8 @@ impl<const N: usize> Small<'_, N> {
             complementarity: comp,
             stationarity: norm_inf(&p),
         };
-        let stationary = (0..N).all(|j| p[j].abs() <= KKT_VERIFY * h[j]);
+        // (an infinite scale certifies nothing: `Workspace::within_tolerance`)
+        let stationary = (0..N).all(|j| p[j].abs() <= KKT_VERIFY * h[j] && h[j] < f64::INFINITY);
         // a negative multiplier only as rounding: -l |a_j| within KKT_VERIFY h_j for every j
         let signs = (0..q).all(|c| {
             let l = self.u[c];
