@@ -1345,15 +1345,7 @@ fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Bad> {
 }
 
 fn population_table(rows: &[population::PersonResult]) -> Table {
-    let mut names: Vec<String> = [
-        "source_id",
-        "sex",
-        "stature_mm",
-        "mass_kg",
-        "hip_acromion_mm",
-    ]
-    .map(String::from)
-    .to_vec();
+    let mut names: Vec<String> = population::PERSON_COLUMNS.map(String::from).to_vec();
     names.extend(PointColumns::names());
     names.push("qp_solves".into());
     let n = rows.len();
@@ -1527,29 +1519,11 @@ fn population_lift(
             Ok::<_, Bad>(cohort.lift(&task))
         })
     })?;
-    let names: Vec<String> = [
-        "source_id",
-        "sex",
-        "stature_mm",
-        "mass_kg",
-        "hip_acromion_mm",
-        "status",
-        "error",
-        "frames",
-        "frames_equalised",
-        "frames_without_values",
-        "peak_compression_L5S1_n",
-        "peak_compression_time_s",
-        "peak_compression_frame",
-        "peak_compression_flexion_deg",
-        "peak_shear_L5S1_n",
-        "peak_shear_time_s",
-        "peak_shear_frame",
-        "peak_shear_flexion_deg",
-        "qp_solves",
-    ]
-    .map(String::from)
-    .to_vec();
+    let names: Vec<String> = population::PERSON_COLUMNS
+        .into_iter()
+        .chain(population::LIFT_COLUMNS)
+        .map(String::from)
+        .collect();
     let person = |f: fn(&Person) -> Option<f64>| rows.iter().map(|r| f(&r.person)).collect();
     let summary = |r: &population::PersonLift| r.result.as_ref().ok().map(|(s, _)| s.clone());
     let peak = |f: fn(&lumbar::studies::lift::Peak) -> f64, compression: bool| {

@@ -280,25 +280,7 @@ fn run_motion(args: &PopulationArgs) -> Result<(), CliError> {
     let seconds = started.elapsed().as_secs_f64();
     let summary = population::summarise_lifts(&rows);
     let mut head = person_head();
-    head.extend(
-        [
-            "status",
-            "error",
-            "frames",
-            "frames_equalised",
-            "frames_without_values",
-            "peak_compression_L5S1_n",
-            "peak_compression_time_s",
-            "peak_compression_frame",
-            "peak_compression_flexion_deg",
-            "peak_shear_L5S1_n",
-            "peak_shear_time_s",
-            "peak_shear_frame",
-            "peak_shear_flexion_deg",
-            "qp_solves",
-        ]
-        .map(String::from),
-    );
+    head.extend(population::LIFT_COLUMNS.map(String::from));
     let csv = csv_bytes(
         &head,
         rows.iter().map(|r| {
@@ -353,15 +335,7 @@ fn run_motion(args: &PopulationArgs) -> Result<(), CliError> {
 
 /// The person's columns of people.csv.
 fn person_head() -> Vec<String> {
-    [
-        "source_id",
-        "sex",
-        "stature_mm",
-        "mass_kg",
-        "hip_acromion_mm",
-    ]
-    .map(String::from)
-    .to_vec()
+    population::PERSON_COLUMNS.map(String::from).to_vec()
 }
 
 /// A number as JSON writes it (full precision).

@@ -49,6 +49,36 @@ pub const ANSUR2_CSV: &str = include_str!("../data/ansur2-trunk-columns.csv");
 /// The largest sample.
 pub const MAX_PEOPLE: usize = 10_000_000;
 
+/// The columns that name a person in every population table (people.csv, and the Python
+/// tables): the ANSUR II id, sex, stature, mass and hip-to-acromion height.
+pub const PERSON_COLUMNS: [&str; 5] = [
+    "source_id",
+    "sex",
+    "stature_mm",
+    "mass_kg",
+    "hip_acromion_mm",
+];
+
+/// The columns of a person's lift in a motion population, after [`PERSON_COLUMNS`]: the
+/// outcome, the frame counts, each L5/S1 peak with its time, frame and flexion, and the QP
+/// solves.
+pub const LIFT_COLUMNS: [&str; 14] = [
+    "status",
+    "error",
+    "frames",
+    "frames_equalised",
+    "frames_without_values",
+    "peak_compression_L5S1_n",
+    "peak_compression_time_s",
+    "peak_compression_frame",
+    "peak_compression_flexion_deg",
+    "peak_shear_L5S1_n",
+    "peak_shear_time_s",
+    "peak_shear_frame",
+    "peak_shear_flexion_deg",
+    "qp_solves",
+];
+
 /// The caps of a motion file a population lifts ([`LiftTask::motion`]): the motion is held in
 /// memory for every person, so it has a size cap where a single lift streams it
 /// ([`crate::lift::MOTION`]).
