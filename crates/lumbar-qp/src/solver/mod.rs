@@ -234,19 +234,19 @@ impl ActiveSetSolver {
                 return Err(QpError::UnknownConstraint { id });
             }
         }
-        self.ws.out.small = false;
-        let status = match problem.rows_equilibrated() {
-            None if self.settings.small_path
-                && small::eligible(problem)
-                && self.ws.run_small(problem, &self.settings, working_set) =>
-            {
-                self.ws.out.small = true;
-                Status::Optimal
-            }
-            None => self.ws.run(problem, &self.settings, working_set),
-            Some((scaled, eq, ineq)) => {
-                let status = self.ws.run(&scaled, &self.settings, working_set);
-                self.ws.rows_unscaled(&scaled, problem, &eq, &ineq, status)
+        // (a small-path problem's rows are in band: nothing to equilibrate)
+        self.ws.out.small = self.settings.small_path
+            && small::eligible(problem)
+            && self.ws.run_small(problem, &self.settings, working_set);
+        let status = if self.ws.out.small {
+            Status::Optimal
+        } else {
+            match problem.rows_equilibrated() {
+                None => self.ws.run(problem, &self.settings, working_set),
+                Some((scaled, eq, ineq)) => {
+                    let status = self.ws.run(&scaled, &self.settings, working_set);
+                    self.ws.rows_unscaled(&scaled, problem, &eq, &ineq, status)
+                }
             }
         };
         self.ws.out.status = Some(status);

@@ -342,11 +342,11 @@ impl Workspace {
     }
 
     /// `prepare` for the small path, which keeps nothing from the last solve and leaves the
-    /// factorisation alone: sizes, the results cleared, the constraint lists. `anorm` is this
-    /// problem's now, so the general solver's next `prepare` must not take the rows for its
-    /// cached ones (`chol_ok` false makes it recompute both).
+    /// factorisation alone: sizes and the results cleared. The constraint lists are left as
+    /// they are (the small path reads the bounds from the problem) until
+    /// [`Workspace::constraint_lists_small`] sets them for the checks that read them; `chol_ok`
+    /// false makes the general solver's next `prepare` set them and the row norms afresh.
     pub(super) fn prepare_small(&mut self, pb: &Problem) {
-        let (n, mi) = (pb.n(), pb.n_inequalities());
         self.size_for(pb);
         self.cache.chol_ok = false;
         self.cache.factor_ok = false;
@@ -358,6 +358,13 @@ impl Workspace {
         self.out.mult_lo.fill(0.0);
         self.out.mult_up.fill(0.0);
         self.out.kkt = Kkt::default();
+    }
+
+    /// The constraint lists and row norms of a small-path problem (no fixed variable), as
+    /// `prepare` sets them: for `verified_feasible`, the one check of the small path that reads
+    /// them.
+    pub(super) fn constraint_lists_small(&mut self, pb: &Problem) {
+        let (n, mi) = (pb.n(), pb.n_inequalities());
         self.cons.lo_idx.clear();
         self.cons.up_idx.clear();
         self.cons.fix_idx.clear();

@@ -46,14 +46,20 @@ const BAND: f64 = (1u64 << 40) as f64;
 /// Whether `pb` takes the small path (checked before any work).
 pub(super) fn eligible(pb: &Problem) -> bool {
     let n = pb.n();
-    (1..=MAX_N).contains(&n)
+    if !((1..=MAX_N).contains(&n)
         && pb.n_equalities() == 0
         && pb.n_inequalities() <= MAX_ROWS
-        && pb.rows_in_band
-        && (0..n).all(|j| {
-            let d = pb.hessian[j * n + j];
-            pb.lower[j] < pb.upper[j] && (1.0 / BAND..=BAND).contains(&d)
-        })
+        && pb.rows_in_band)
+    {
+        return false;
+    }
+    // (every variable tested, without a branch for each)
+    let diagonal = pb.hessian.iter().step_by(n + 1);
+    let mut fits = true;
+    for ((l, u), &d) in pb.lower.iter().zip(&pb.upper).zip(diagonal) {
+        fits &= (l < u) & (d >= 1.0 / BAND) & (d <= BAND);
+    }
+    fits
 }
 
 /// `small::<N>(args)` for the problem's `N = n`.

@@ -27,18 +27,24 @@ impl<const N: usize> Small<'_, N> {
             ws.it.res[i] = r;
             primal = max_of(primal, -r);
         }
-        for &j in &ws.cons.lo_idx {
-            let r = x[j] - pb.lower[j];
-            ws.it.res[mi + j] = r;
-            primal = max_of(primal, -r);
-        }
-        for &j in &ws.cons.up_idx {
-            let r = pb.upper[j] - x[j];
-            ws.it.res[mi + N + j] = r;
-            primal = max_of(primal, -r);
+        // (an infinite bound is no constraint: no residual)
+        for j in 0..N {
+            if pb.lower[j].is_finite() {
+                let r = x[j] - pb.lower[j];
+                ws.it.res[mi + j] = r;
+                primal = max_of(primal, -r);
+            }
+            if pb.upper[j].is_finite() {
+                let r = pb.upper[j] - x[j];
+                ws.it.res[mi + N + j] = r;
+                primal = max_of(primal, -r);
+            }
         }
         // (a point that violates nothing needs no scale: the common case)
-        let feasible = primal <= 0.0 || ws.verified_feasible(pb, st);
+        let feasible = primal <= 0.0 || {
+            ws.constraint_lists_small(pb);
+            ws.verified_feasible(pb, st)
+        };
 
         let g = self.grad.unwrap_or_else(|| {
             let mut g = [0.0; N];
