@@ -54,32 +54,27 @@ impl<const N: usize> Small<'_, N> {
         ws.it.g[..N].copy_from_slice(&g);
         ws.objective_from_gradient(pb);
         // s_k = |x_k| where x_k sits exactly on a bound, X elsewhere (`Workspace::terms`), and
-        // the scale h_j = |c_j| + sum_k |G_jk| s_k (G symmetric: column j), column by column
+        // the scale h_j = |c_j| + sum_k |G_jk| s_k, summed over k in order; `G` is symmetric
+        // exactly (`Problem::new`), so row j is column j, read contiguously
         let mut size = [xs; N];
+        let mut xa = [0.0; N];
         for j in 0..N {
             if x[j] == pb.lower[j] || x[j] == pb.upper[j] {
                 size[j] = x[j].abs();
             }
+            xa[j] = x[j].abs();
         }
         // (and h2 with |x_k| itself: the scale of the rounding of p, for the error bound)
-        let (mut acc, mut acc2) = ([0.0; N], [0.0; N]);
-        for ((col, &sk), &xk) in pb.hessian[..N * N]
-            .as_chunks::<N>()
-            .0
-            .iter()
-            .zip(&size)
-            .zip(x)
-        {
-            let xk = xk.abs();
-            for j in 0..N {
-                acc[j] += col[j].abs() * sk;
-                acc2[j] += col[j].abs() * xk;
-            }
-        }
         let (mut h, mut h2) = ([0.0; N], [0.0; N]);
-        for j in 0..N {
-            h[j] = pb.linear[j].abs() + acc[j];
-            h2[j] = pb.linear[j].abs() + acc2[j];
+        for (j, col) in pb.hessian[..N * N].as_chunks::<N>().0.iter().enumerate() {
+            let (mut acc, mut acc2) = (0.0, 0.0);
+            for k in 0..N {
+                let a = col[k].abs();
+                acc += a * size[k];
+                acc2 += a * xa[k];
+            }
+            h[j] = pb.linear[j].abs() + acc;
+            h2[j] = pb.linear[j].abs() + acc2;
         }
         // the members: p = g - N'l, their terms of h, the scale of complementarity, and
         // whether each is active (`active_at`)
