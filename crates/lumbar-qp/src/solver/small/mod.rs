@@ -57,7 +57,7 @@ pub(super) fn eligible(pb: &Problem) -> bool {
     let diagonal = pb.hessian.iter().step_by(n + 1);
     let mut fits = true;
     for ((l, u), &d) in pb.lower.iter().zip(&pb.upper).zip(diagonal) {
-        fits &= (l < u) & (d >= 1.0 / BAND) & (d <= BAND);
+        fits &= (l < u) & (1.0 / BAND..=BAND).contains(&d);
     }
     fits
 }
