@@ -144,3 +144,31 @@ fn kept_factorisations_are_dropped_when_the_matrices_change() {
         }
     }
 }
+
+/// The iteration count is steps plus releases (`ActiveSetSolver::iterations`), counted by hand
+/// on min (x0 + 1)^2 + (x1 + 1)^2 with x >= -5, warm-started by the general solver from both
+/// bounds: at (-5, -5) both multipliers are -8, so one bound is released (1) and the step to
+/// its minimiser x_j = -1 taken (2), then the other (3, 4). The optimum (-1, -1) has an empty
+/// working set.
+#[test]
+fn a_warm_start_counts_each_release_and_each_step() {
+    use lumbar_qp::Problem;
+    use lumbar_qp::faer::{col, mat};
+    let p = Problem::new(
+        mat![[2.0, 0.0], [0.0, 2.0]].as_ref(),
+        col![2.0, 2.0].as_ref(),
+    )
+    .unwrap()
+    .with_bounds(&[-5.0, -5.0], &[f64::INFINITY, f64::INFINITY])
+    .unwrap();
+    let mut s = ActiveSetSolver::new(settings(false)).unwrap();
+    let status = s
+        .solve_from(&p, &[ConstraintId::Lower(0), ConstraintId::Lower(1)])
+        .unwrap();
+    assert_eq!(status, Status::Optimal);
+    assert_eq!(s.iterations(), 4);
+    assert!(s.working_set().is_empty(), "{:?}", s.working_set());
+    for j in 0..2 {
+        assert!((s.x()[j] + 1.0).abs() < 1e-12, "{:?}", s.x());
+    }
+}
