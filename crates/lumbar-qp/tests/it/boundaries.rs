@@ -220,3 +220,32 @@ fn the_report_of_a_failed_factorisation_or_a_breakdown_names_it() {
     assert_eq!(report.status, ReportStatus::NumericalBreakdown);
     assert_eq!((report.x, report.detail), (None, None));
 }
+
+/// A gradient whose `J'g` would overflow is rescaled by a power of 2 for the step, and the
+/// step scaled back: min x^2 / 2 + 1e305 x with -1 <= x <= 5, warm-started by the general
+/// solver from the upper bound. Worked by hand: at x = 5 the upper bound's multiplier is
+/// -(5 + 1e305) < 0, so it is released (1 iteration) and the step towards the minimiser
+/// -1e305 stops at the lower bound (2); there `g = -1 + 1e305 = 1e305` in f64 is the lower
+/// bound's multiplier.
+#[test]
+fn a_step_whose_gradient_is_rescaled_for_overflow_reaches_the_bound() {
+    let p = Problem::new(mat![[1.0]].as_ref(), col![1e305].as_ref())
+        .unwrap()
+        .with_bounds(&[-1.0], &[5.0])
+        .unwrap();
+    let mut s = ActiveSetSolver::new(Settings {
+        small_path: false,
+        ..Settings::default()
+    })
+    .unwrap();
+    let status = s.solve_from(&p, &[ConstraintId::Upper(0)]).unwrap();
+    assert_eq!(status, Status::Optimal);
+    assert_eq!(s.x()[0], -1.0);
+    assert_eq!(s.iterations(), 2);
+    let lower = s
+        .multipliers()
+        .to_owned()
+        .get(ConstraintId::Lower(0))
+        .unwrap();
+    assert!((lower - 1e305).abs() <= 1e-12 * 1e305, "{lower:e}");
+}
