@@ -84,3 +84,60 @@ fn a_warm_start_from_the_optimal_working_set_takes_no_iteration() {
     assert_eq!(s.iterations(), 0);
     assert!((s.multipliers().upper[0] - 6.0).abs() < 1e-15);
 }
+
+/// The general solver (the small path off), for tests that look at its workspace.
+fn general() -> ActiveSetSolver {
+    ActiveSetSolver::new(Settings {
+        small_path: false,
+        ..Settings::default()
+    })
+    .unwrap()
+}
+
+/// min (x - 1)^2 subject to the row x >= 0: the optimum x = 1 leaves the row inactive, and
+/// x = 0 with the row in the working set is a stationary point that is not optimal (its
+/// multiplier is g = 2 (0 - 1) = -2). The verification accepts the first and not the second,
+/// whose Lagrangian gradient and complementarity are exactly 0: only its sign is wrong.
+#[test]
+fn the_verification_rejects_a_stationary_point_whose_row_multiplier_is_negative() {
+    let p = Problem::new(mat![[2.0]].as_ref(), col![-2.0].as_ref())
+        .unwrap()
+        .with_inequalities(mat![[1.0]].as_ref(), col![0.0].as_ref())
+        .unwrap();
+    let mut s = general();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!((s.x()[0] - 1.0).abs() < 1e-15);
+    assert!(s.ws.kkt_verified(&p));
+    s.ws.it.x[0] = 0.0;
+    s.ws.out.working_set = vec![ConstraintId::Inequality(0)];
+    s.ws.out.mult_ineq[0] = -2.0;
+    s.ws.it.p[0] = 0.0;
+    s.ws.out.kkt.complementarity = 0.0;
+    assert!(!s.ws.kkt_verified(&p));
+    // the same point with the multiplier's sign right (the problem min (x + 1)^2) passes
+    let q = Problem::new(mat![[2.0]].as_ref(), col![2.0].as_ref())
+        .unwrap()
+        .with_inequalities(mat![[1.0]].as_ref(), col![0.0].as_ref())
+        .unwrap();
+    s.ws.out.mult_ineq[0] = 2.0;
+    assert!(s.ws.kkt_verified(&q));
+}
+
+/// min (x + 1)^2 subject to the row x >= 0: the optimum x = 0 has the row in its working set,
+/// active. Moved to x = 0.5 (residual 0.5, far beyond the feasibility tolerance of 1e-9 of
+/// the row's scale), the member is no longer active.
+#[test]
+fn a_member_half_a_unit_off_its_row_is_not_active() {
+    let p = Problem::new(mat![[2.0]].as_ref(), col![2.0].as_ref())
+        .unwrap()
+        .with_inequalities(mat![[1.0]].as_ref(), col![0.0].as_ref())
+        .unwrap();
+    let mut s = general();
+    let st = Settings::default();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert_eq!(s.working_set(), &[ConstraintId::Inequality(0)]);
+    assert!(s.ws.members_active(&p, &st));
+    s.ws.it.x[0] = 0.5;
+    s.ws.residuals(&p);
+    assert!(!s.ws.members_active(&p, &st));
+}
