@@ -141,3 +141,106 @@ fn a_member_half_a_unit_off_its_row_is_not_active() {
     s.ws.residuals(&p);
     assert!(!s.ws.members_active(&p, &st));
 }
+
+/// The least-squares refit of the multipliers fits `Gx + c = N lam` on the members' normals:
+/// at the optimum x = 0 of min (x + 1)^2 subject to 2 x >= 0, `Gx + c = 2` and the normal is
+/// 2, so the multiplier is 1, whatever the workspace held before. With no member there is
+/// nothing to fit.
+#[test]
+fn the_least_squares_refit_recovers_the_multiplier_of_a_member() {
+    let p = Problem::new(mat![[2.0]].as_ref(), col![2.0].as_ref())
+        .unwrap()
+        .with_inequalities(mat![[2.0]].as_ref(), col![0.0].as_ref())
+        .unwrap();
+    let mut s = general();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert_eq!(s.working_set(), &[ConstraintId::Inequality(0)]);
+    s.ws.it.lam[0] = 123.0;
+    assert!(s.ws.least_squares_multipliers(&p));
+    assert!((s.ws.it.lam[0] - 1.0).abs() < 1e-15, "{}", s.ws.it.lam[0]);
+    let free = Problem::new(mat![[2.0]].as_ref(), col![2.0].as_ref()).unwrap();
+    assert_eq!(s.solve(&free).unwrap(), Status::Optimal);
+    assert!(s.working_set().is_empty());
+    assert!(!s.ws.least_squares_multipliers(&free));
+}
+
+/// Two rows that block a step at the same length: from x = 0 along p = (-1, 0), the rows
+/// x0 >= -1 (rate -a'p/|a| = 1) and x0 + x1 >= -1 (rate 1/sqrt 2) are both reached at
+/// alpha = 1. The ratio test takes the steeper row, wherever it is in the list; under
+/// Bland's rule, the one of smaller index.
+#[test]
+fn a_tie_in_the_ratio_test_goes_to_the_steeper_row_or_under_bland_to_the_first() {
+    let steep_first = mat![[1.0, 0.0], [1.0, 1.0]];
+    let steep_second = mat![[1.0, 1.0], [1.0, 0.0]];
+    for (rows, steep) in [(steep_first, 0), (steep_second, 1)] {
+        let p = Problem::new(
+            mat![[2.0, 0.0], [0.0, 2.0]].as_ref(),
+            col![0.0, 0.0].as_ref(),
+        )
+        .unwrap()
+        .with_inequalities(rows.as_ref(), col![-1.0, -1.0].as_ref())
+        .unwrap();
+        let mut s = general();
+        assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+        assert!(s.working_set().is_empty());
+        s.ws.it.x[..2].copy_from_slice(&[0.0, 0.0]);
+        s.ws.it.p[..2].copy_from_slice(&[-1.0, 0.0]);
+        s.ws.residuals(&p);
+        let ftol = Settings::default().feasibility_tolerance;
+        assert_eq!(
+            s.ws.ratio_test(&p, false, false, 1.0, ftol),
+            (1.0, Some(steep))
+        );
+        assert_eq!(s.ws.ratio_test(&p, false, true, 1.0, ftol), (1.0, Some(0)));
+    }
+}
+
+/// A row that a step reaches at a rate far above rounding blocks it, even where the full
+/// step would cross it by less than the feasibility tolerance: from x = 0 along p = -1, the
+/// row x >= -1 is reached at alpha = 1, and the full step of 1 + 1e-11 would leave it
+/// violated by only 1e-11.
+#[test]
+fn a_row_reached_at_a_rate_above_rounding_blocks_a_step_that_would_cross_it_slightly() {
+    let p = Problem::new(mat![[2.0]].as_ref(), col![0.0].as_ref())
+        .unwrap()
+        .with_inequalities(mat![[1.0]].as_ref(), col![-1.0].as_ref())
+        .unwrap();
+    let mut s = general();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(s.working_set().is_empty());
+    s.ws.it.x[0] = 0.0;
+    s.ws.it.p[0] = -1.0;
+    s.ws.residuals(&p);
+    let ftol = Settings::default().feasibility_tolerance;
+    assert_eq!(
+        s.ws.ratio_test(&p, false, false, 1.0 + 1e-11, ftol),
+        (1.0, Some(0))
+    );
+}
+
+/// A row reached at a rate of rounding level (`-a'p / |a|` below `1e-12 |p|`) does not block
+/// unless the full step would leave it violated beyond the tolerance: from x = 0 along
+/// p = (1e6, -1e-7), the row x1 >= -1e-3 (rate 1e-7 against |p| = 1e6) blocks a reach of 1e5,
+/// which would take x1 to -1e-2, at alpha = 1e-3 / 1e-7 = 1e4; a reach of 1e2 (x1 to -1e-5,
+/// feasible) leaves it out.
+#[test]
+fn a_row_reached_at_a_rounding_rate_blocks_only_a_step_that_would_violate_it() {
+    let p = Problem::new(
+        mat![[2.0, 0.0], [0.0, 2.0]].as_ref(),
+        col![0.0, 0.0].as_ref(),
+    )
+    .unwrap()
+    .with_inequalities(mat![[0.0, 1.0]].as_ref(), col![-1e-3].as_ref())
+    .unwrap();
+    let mut s = general();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!(s.working_set().is_empty());
+    s.ws.it.x[..2].copy_from_slice(&[0.0, 0.0]);
+    s.ws.it.p[..2].copy_from_slice(&[1e6, -1e-7]);
+    s.ws.residuals(&p);
+    let ftol = Settings::default().feasibility_tolerance;
+    let (alpha, k) = s.ws.ratio_test(&p, false, false, 1e5, ftol);
+    assert_eq!(k, Some(0));
+    assert!((alpha - 1e4).abs() <= 1e-12 * 1e4, "{alpha}");
+    assert_eq!(s.ws.ratio_test(&p, false, false, 1e2, ftol).1, None);
+}
