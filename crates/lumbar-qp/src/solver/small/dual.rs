@@ -39,7 +39,7 @@ impl<const N: usize> Small<'_, N> {
         kernels::cholesky_inverse_small(&pb.hessian, f.j.as_flattened_mut(), N, SMALL_PIVOT)
             .ok()?;
         // x = -J J'c
-        let c: &[f64; N] = pb.linear[..N].try_into().ok()?;
+        let c = self.linear;
         let mut w = [0.0; N];
         for (wc, col) in w.iter_mut().zip(&f.j) {
             *wc = dot_n(col, c);

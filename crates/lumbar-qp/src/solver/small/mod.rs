@@ -106,6 +106,10 @@ enum Con {
 
 struct Small<'a, const N: usize> {
     pb: &'a Problem,
+    /// The bounds and the linear term as arrays of `N`: indexed without a bounds check.
+    lower: &'a [f64; N],
+    upper: &'a [f64; N],
+    linear: &'a [f64; N],
     mi: usize,
     /// The members, in `R`'s order, and their multipliers; `u[q]` is the multiplier of the
     /// constraint being added.
@@ -129,8 +133,18 @@ fn solve_small<const N: usize>(
     st: &Settings,
     warm: &[ConstraintId],
 ) -> Option<usize> {
+    let (Some(lower), Some(upper), Some(linear)) = (
+        pb.lower.first_chunk::<N>(),
+        pb.upper.first_chunk::<N>(),
+        pb.linear.first_chunk::<N>(),
+    ) else {
+        return None;
+    };
     let mut s = Small::<N> {
         pb,
+        lower,
+        upper,
+        linear,
         mi: pb.n_inequalities(),
         act: [0; N],
         u: [0.0; MAX_N + 1],
@@ -158,8 +172,8 @@ fn solve_small<const N: usize>(
     // and its gradient stays that of x)
     for &k in &s.act[..s.q] {
         let (j, b) = match s.con(k) {
-            Con::Lo(j) => (j, pb.lower[j]),
-            Con::Up(j) => (j, pb.upper[j]),
+            Con::Lo(j) => (j, s.lower[j]),
+            Con::Up(j) => (j, s.upper[j]),
             Con::Row(_) => continue,
         };
         if s.x[j] != b {
@@ -189,8 +203,8 @@ impl<const N: usize> Small<'_, N> {
     fn slack(&self, k: usize, x: &[f64; N]) -> f64 {
         match self.con(k) {
             Con::Row(i) => dot_n(self.row(i), x) - self.pb.ineq_lower[i],
-            Con::Lo(j) => x[j] - self.pb.lower[j],
-            Con::Up(j) => self.pb.upper[j] - x[j],
+            Con::Lo(j) => x[j] - self.lower[j],
+            Con::Up(j) => self.upper[j] - x[j],
         }
     }
 
@@ -221,7 +235,7 @@ impl<const N: usize> Small<'_, N> {
             }
         }
         for j in 0..N {
-            let (lo, up, x) = (pb.lower[j], pb.upper[j], self.x[j]);
+            let (lo, up, x) = (self.lower[j], self.upper[j], self.x[j]);
             // (a bound's residual is exact: any violation beyond rounding of the bound counts)
             let v = lo - x;
             if v > CRASH_TINY * lo.abs() && v > worst && self.mask >> (mi + j) & 1 == 0 {

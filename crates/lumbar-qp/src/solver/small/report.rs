@@ -29,13 +29,13 @@ impl<const N: usize> Small<'_, N> {
         }
         // (an infinite bound is no constraint: no residual)
         for j in 0..N {
-            if pb.lower[j].is_finite() {
-                let r = x[j] - pb.lower[j];
+            if self.lower[j].is_finite() {
+                let r = x[j] - self.lower[j];
                 ws.it.res[mi + j] = r;
                 primal = max_of(primal, -r);
             }
-            if pb.upper[j].is_finite() {
-                let r = pb.upper[j] - x[j];
+            if self.upper[j].is_finite() {
+                let r = self.upper[j] - x[j];
                 ws.it.res[mi + N + j] = r;
                 primal = max_of(primal, -r);
             }
@@ -48,7 +48,7 @@ impl<const N: usize> Small<'_, N> {
 
         let g = self.grad.unwrap_or_else(|| {
             let mut g = [0.0; N];
-            hessian_times_plus::<N>(&pb.hessian, x, &pb.linear, &mut g);
+            hessian_times_plus::<N>(&pb.hessian, x, self.linear, &mut g);
             g
         });
         ws.it.g[..N].copy_from_slice(&g);
@@ -59,7 +59,7 @@ impl<const N: usize> Small<'_, N> {
         let mut size = [xs; N];
         let mut xa = [0.0; N];
         for j in 0..N {
-            if x[j] == pb.lower[j] || x[j] == pb.upper[j] {
+            if x[j] == self.lower[j] || x[j] == self.upper[j] {
                 size[j] = x[j].abs();
             }
             xa[j] = x[j].abs();
@@ -73,8 +73,8 @@ impl<const N: usize> Small<'_, N> {
                 acc += a * size[k];
                 acc2 += a * xa[k];
             }
-            h[j] = pb.linear[j].abs() + acc;
-            h2[j] = pb.linear[j].abs() + acc2;
+            h[j] = self.linear[j].abs() + acc;
+            h2[j] = self.linear[j].abs() + acc2;
         }
         // the members: p = g - N'l, their terms of h, the scale of complementarity, and
         // whether each is active (`active_at`)
@@ -111,7 +111,7 @@ impl<const N: usize> Small<'_, N> {
                 Con::Lo(j) => {
                     p[j] += 0.0 - l;
                     h[j] += la;
-                    cscale = cscale.max(la * (pb.lower[j].abs() + xs));
+                    cscale = cscale.max(la * (self.lower[j].abs() + xs));
                     held[j] = true;
                     ws.out.mult_lo[j] = l;
                     ws.out.working_set.push(ConstraintId::Lower(j));
@@ -119,7 +119,7 @@ impl<const N: usize> Small<'_, N> {
                 Con::Up(j) => {
                     p[j] += l - 0.0;
                     h[j] += la;
-                    cscale = cscale.max(la * (pb.upper[j].abs() + xs));
+                    cscale = cscale.max(la * (self.upper[j].abs() + xs));
                     held[j] = true;
                     ws.out.mult_up[j] = l;
                     ws.out.working_set.push(ConstraintId::Upper(j));

@@ -46,7 +46,11 @@ impl<const N: usize> Small<'_, N> {
                         return false;
                     }
                     bound[j] = true;
-                    xb[j] = if k < mi + N { pb.lower[j] } else { pb.upper[j] };
+                    xb[j] = if k < mi + N {
+                        self.lower[j]
+                    } else {
+                        self.upper[j]
+                    };
                     slot[self.q] = j;
                 }
             }
@@ -88,7 +92,7 @@ impl<const N: usize> Small<'_, N> {
         let mut w = [0.0; N];
         for a in 0..nf {
             let fa = free[a];
-            w[a] = pb.linear[fa];
+            w[a] = self.linear[fa];
             for &j in moved {
                 w[a] += cols[j][fa] * xb[j];
             }
@@ -142,7 +146,7 @@ impl<const N: usize> Small<'_, N> {
             self.x[fb] = y[b];
         }
         let mut grad = [0.0; N];
-        hessian_times_plus::<N>(g, &self.x, &pb.linear, &mut grad);
+        hessian_times_plus::<N>(g, &self.x, self.linear, &mut grad);
         // (Gx + c at the final x: the report's gradient)
         self.grad = Some(grad);
         let gmax = norm_inf(&grad);
