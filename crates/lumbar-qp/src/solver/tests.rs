@@ -244,3 +244,33 @@ fn a_row_reached_at_a_rounding_rate_blocks_only_a_step_that_would_violate_it() {
     assert!((alpha - 1e4).abs() <= 1e-12 * 1e4, "{alpha}");
     assert_eq!(s.ws.ratio_test(&p, false, false, 1e2, ftol).1, None);
 }
+
+/// Members whose unit normals are parallel to 1e-13 cannot be certified: the rows
+/// x0 + x1 >= 1 and x0 + (1 + 1e-13) x1 >= 1 meet at an angle theta of about 5e-14, so the
+/// inverse of the triangular factor R = [[1, cos theta], [0, sin theta]] of their unit normals
+/// has a 1-norm of about 2 / theta = 4e13, beyond 1 / dependency_tolerance = 1e11. The rows x0 >= 0 and x1 >= 0 (orthogonal) are well
+/// conditioned.
+#[test]
+fn nearly_parallel_members_are_not_well_conditioned() {
+    let st = Settings::default();
+    for (rows, well) in [
+        (mat![[1.0, 1.0], [1.0, 1.0 + 1e-13]], false),
+        (mat![[1.0, 0.0], [0.0, 1.0]], true),
+    ] {
+        let p = Problem::new(
+            mat![[2.0, 0.0], [0.0, 2.0]].as_ref(),
+            col![0.0, 0.0].as_ref(),
+        )
+        .unwrap()
+        .with_inequalities(rows.as_ref(), col![-1.0, -1.0].as_ref())
+        .unwrap();
+        let mut s = general();
+        assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+        assert!(s.ws.members_well_conditioned(&p, &st));
+        // both rows as the working set (internal indices 0 and 1: no equalities)
+        s.ws.fac.w.clear();
+        s.ws.fac.w.extend([0, 1]);
+        s.ws.fac.t = 2;
+        assert_eq!(s.ws.members_well_conditioned(&p, &st), well, "{rows:?}");
+    }
+}
