@@ -151,3 +151,34 @@ fn one_hundred_and_twelve_rows_fit_the_small_path_and_113_do_not() {
         assert_eq!(answered_small(&p, &label), small, "{label}");
     }
 }
+
+/// A Hessian whose Cholesky pivot is below the small path's threshold (1e-10 of its diagonal)
+/// but above the general solver's (1e-14) goes to the general solver, which answers it.
+/// Eight variables, G the identity but for two blocks [[1, 1 - d], [1 - d, 1]] (eigenvalues
+/// d and 2 - d; the diagonal in the small path's band; second pivot 2d - d^2) on (x0, x1)
+/// and (x2, x3), c = (-10, -10, 0, ...) and the box [-1, 1]: the optimum is x0 = x1 = 1 (the
+/// upper bounds, multipliers 10 - (2 - d) > 0) and 0 elsewhere. At d = 2^-42 the pivot is
+/// 4.5e-13; at d = 1/2 it is 0.75 and the small path answers.
+#[test]
+fn a_hessian_below_the_small_paths_pivot_threshold_goes_to_the_general_solver() {
+    use lumbar_qp::Problem;
+    use lumbar_qp::faer::Mat;
+    for (d, small) in [(2f64.powi(-42), false), (0.5, true)] {
+        let g = Mat::from_fn(8, 8, |i, j| match (i, j) {
+            _ if i == j => 1.0,
+            (0, 1) | (1, 0) | (2, 3) | (3, 2) => 1.0 - d,
+            _ => 0.0,
+        });
+        let c = Mat::from_fn(8, 1, |i, _| if i < 2 { -10.0 } else { 0.0 });
+        let p = Problem::new(g.as_ref(), c.col(0))
+            .unwrap()
+            .with_bounds(&[-1.0; 8], &[1.0; 8])
+            .unwrap();
+        let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+        assert_eq!(s.solve(&p).unwrap(), Status::Optimal, "{d}");
+        assert_eq!(s.used_small_path(), small, "{d}");
+        let x: Vec<f64> = s.x().iter().copied().collect();
+        let want = [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        assert!(rel_diff(&x, &want) < 1e-12, "{d}: {x:?}");
+    }
+}
