@@ -158,22 +158,25 @@ impl<const N: usize> Small<'_, N> {
         if q + 1 < N {
             let sigma = d2sq.sqrt();
             let alpha = if d[q] >= 0.0 { -sigma } else { sigma };
-            let mut v = [0.0; N];
-            v[..N - q].copy_from_slice(&d[q..]);
-            v[0] -= alpha;
-            let vtv: f64 = v.iter().map(|e| e * e).sum();
+            // the Householder vector is d's tail d2 with alpha taken from its first entry, in
+            // place (v[q..]: no copy)
+            let mut v = d;
+            v[q] -= alpha;
+            let vtv: f64 = v[q..].iter().map(|e| e * e).sum();
             if vtv > 0.0 {
                 reflect::<N>(
                     f.j.as_flattened_mut(),
                     q,
-                    &v[..N - q],
+                    &v[q..],
                     2.0 / vtv,
                     Some((z, alpha)),
                 );
             }
             d[q] = alpha;
         }
-        f.r[q][..=q].copy_from_slice(&d[..=q]);
+        // (the whole column, a copy of fixed size: the entries below the diagonal are never
+        // read, by the back substitutions or by the rotations of a release)
+        f.r[q] = d;
         self.act[q] = p;
         self.mask |= 1 << p;
         self.q += 1;

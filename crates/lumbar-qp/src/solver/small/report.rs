@@ -52,7 +52,8 @@ impl<const N: usize> Small<'_, N> {
             g
         });
         ws.it.g[..N].copy_from_slice(&g);
-        ws.objective_from_gradient(pb);
+        // (`objective_from_gradient` on arrays of N: the same sums, bit for bit)
+        ws.out.objective = 0.5 * dot_n(x, &g) + 0.5 * dot_n(x, self.linear) + pb.constant;
         // s_k = |x_k| where x_k sits exactly on a bound, X elsewhere (`Workspace::terms`), and
         // the scale h_j = |c_j| + sum_k |G_jk| s_k, summed over k in order; `G` is symmetric
         // exactly (`Problem::new`), so row j is column j, read contiguously
