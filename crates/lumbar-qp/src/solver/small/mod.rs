@@ -110,6 +110,10 @@ struct Small<'a, const N: usize> {
     lower: &'a [f64; N],
     upper: &'a [f64; N],
     linear: &'a [f64; N],
+    /// `CRASH_TINY |l_j|` and `CRASH_TINY |u_j|`: the rounding of each bound, which
+    /// `most_violated` passes over (infinite for an infinite bound, never violated).
+    lower_tiny: [f64; N],
+    upper_tiny: [f64; N],
     mi: usize,
     /// The members, in `R`'s order, and their multipliers; `u[q]` is the multiplier of the
     /// constraint being added.
@@ -145,6 +149,8 @@ fn solve_small<const N: usize>(
         lower,
         upper,
         linear,
+        lower_tiny: lower.map(|l| CRASH_TINY * l.abs()),
+        upper_tiny: upper.map(|u| CRASH_TINY * u.abs()),
         mi: pb.n_inequalities(),
         act: [0; N],
         u: [0.0; MAX_N + 1],
@@ -215,7 +221,8 @@ impl<const N: usize> Small<'_, N> {
     fn most_violated(&self) -> Option<usize> {
         let pb = self.pb;
         let mi = self.mi;
-        let xs = norm_inf(&self.x);
+        // (|x|'s largest entry only where a row is violated: rarely)
+        let mut xs = None;
         let mut best = None;
         let mut worst = 0.0;
         let rows = pb.ineq_normals.as_chunks::<N>().0;
@@ -227,7 +234,11 @@ impl<const N: usize> Small<'_, N> {
         {
             let v = b - dot_n(a, &self.x);
             // (a row that holds needs no threshold: the common case)
-            if v > 0.0 && v > CRASH_TINY * (1.0 + b.abs() + norm * xs) && self.mask >> i & 1 == 0 {
+            if v > 0.0
+                && v > CRASH_TINY
+                    * (1.0 + b.abs() + norm * *xs.get_or_insert_with(|| norm_inf(&self.x)))
+                && self.mask >> i & 1 == 0
+            {
                 let scaled = if norm > 0.0 { v / norm } else { v };
                 if scaled > worst {
                     (worst, best) = (scaled, Some(i));
@@ -238,11 +249,11 @@ impl<const N: usize> Small<'_, N> {
             let (lo, up, x) = (self.lower[j], self.upper[j], self.x[j]);
             // (a bound's residual is exact: any violation beyond rounding of the bound counts)
             let v = lo - x;
-            if v > CRASH_TINY * lo.abs() && v > worst && self.mask >> (mi + j) & 1 == 0 {
+            if v > self.lower_tiny[j] && v > worst && self.mask >> (mi + j) & 1 == 0 {
                 (worst, best) = (v, Some(mi + j));
             }
             let v = x - up;
-            if v > CRASH_TINY * up.abs() && v > worst && self.mask >> (mi + N + j) & 1 == 0 {
+            if v > self.upper_tiny[j] && v > worst && self.mask >> (mi + N + j) & 1 == 0 {
                 (worst, best) = (v, Some(mi + N + j));
             }
         }
