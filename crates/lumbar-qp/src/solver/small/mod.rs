@@ -43,23 +43,24 @@ const SMALL_PIVOT: f64 = 1e-10;
 /// `[1 / BAND, BAND]`; the small path asks every diagonal entry to be.
 const BAND: f64 = (1u64 << 40) as f64;
 
-/// Whether `pb` takes the small path (checked before any work).
+/// Whether `pb` has the small path's shape (checked before any work); `fits` then checks
+/// its variables, on arrays of `N`.
 pub(super) fn eligible(pb: &Problem) -> bool {
-    let n = pb.n();
-    if !((1..=MAX_N).contains(&n)
+    (1..=MAX_N).contains(&pb.n())
         && pb.n_equalities() == 0
         && pb.n_inequalities() <= MAX_ROWS
-        && pb.rows_in_band)
-    {
-        return false;
+        && pb.rows_in_band
+}
+
+/// Whether every variable has `l_j < u_j` and `G_jj` within `[1 / BAND, BAND]` (tested
+/// without a branch for each).
+fn fits<const N: usize>(pb: &Problem, lower: &[f64; N], upper: &[f64; N]) -> bool {
+    let cols = &pb.hessian.as_chunks::<N>().0[..N];
+    let mut ok = true;
+    for j in 0..N {
+        ok &= (lower[j] < upper[j]) & (1.0 / BAND..=BAND).contains(&cols[j][j]);
     }
-    // (every variable tested, without a branch for each)
-    let diagonal = pb.hessian.iter().step_by(n + 1);
-    let mut fits = true;
-    for ((l, u), &d) in pb.lower.iter().zip(&pb.upper).zip(diagonal) {
-        fits &= (l < u) & (1.0 / BAND..=BAND).contains(&d);
-    }
-    fits
+    ok
 }
 
 /// `small::<N>(args)` for the problem's `N = n`.
@@ -144,6 +145,9 @@ fn solve_small<const N: usize>(
     ) else {
         return None;
     };
+    if !fits(pb, lower, upper) {
+        return None;
+    }
     let mut s = Small::<N> {
         pb,
         lower,
