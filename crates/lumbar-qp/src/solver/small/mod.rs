@@ -175,7 +175,15 @@ fn solve_small<const N: usize>(
         s.grad = None;
         s.cold(st)?
     };
-    if !s.x.iter().chain(&s.u[..s.q]).all(|v| v.is_finite()) {
+    // (every entry tested, without a branch for each)
+    let mut finite = true;
+    for v in &s.x {
+        finite &= v.is_finite();
+    }
+    for v in &s.u[..s.q] {
+        finite &= v.is_finite();
+    }
+    if !finite {
         return None;
     }
     // a bound in the working set holds exactly, as `finish` has it (a warm start's already do,

@@ -177,7 +177,10 @@ impl<const N: usize> Small<'_, N> {
         // (`|V S^-1|_2 = |L_S^-1|_2`)
         let null = super::report::lower_inverse_sq(&l, nf);
         let range = (null * super::report::lower_inverse_sq(&s, nr)).sqrt();
-        let trace: f64 = free[..nf].iter().map(|&j| cols[j][j]).sum();
+        let mut trace = 0.0;
+        for &j in &free[..nf] {
+            trace += cols[j][j];
+        }
         self.cond = super::report::trusted(N, trace, null, null, range);
         true
     }
