@@ -470,3 +470,27 @@ fn a_problem_updated_in_place_is_the_problem_built_from_the_same_numbers() {
         "a rejected update leaves the problem unchanged"
     );
 }
+
+/// G must be symmetric to 1e-10 relative to its largest entry (`Problem::new`): with the
+/// largest entry 4, an asymmetry of 2e-10 (5e-11 of 4) is accepted and symmetrised, 8e-10
+/// (2e-10 of 4) is not; with the largest entry 1/4, an asymmetry of 5e-11 (2e-10 of 1/4) is
+/// not accepted either.
+#[test]
+fn the_symmetry_tolerance_is_relative_to_the_largest_entry_of_g() {
+    let c = col![0.0, 0.0];
+    let with = |big: f64, off: f64, gap: f64| {
+        Problem::new(mat![[big, off + gap], [off, big]].as_ref(), c.as_ref())
+    };
+    let p = with(4.0, 1.0, 2e-10).unwrap();
+    assert_eq!(p.hessian()[(0, 1)], p.hessian()[(1, 0)]);
+    assert!((p.hessian()[(0, 1)] - (1.0 + 1e-10)).abs() < 1e-15);
+    assert!(matches!(
+        with(4.0, 1.0, 8e-10).unwrap_err(),
+        QpError::AsymmetricHessian { row: 1, col: 0, .. }
+    ));
+    assert!(matches!(
+        with(0.25, 0.125, 5e-11).unwrap_err(),
+        QpError::AsymmetricHessian { row: 1, col: 0, .. }
+    ));
+    assert!(with(0.25, 0.125, 1e-11).is_ok());
+}
