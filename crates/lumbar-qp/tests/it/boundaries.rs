@@ -249,3 +249,40 @@ fn a_step_whose_gradient_is_rescaled_for_overflow_reaches_the_bound() {
         .unwrap();
     assert!((lower - 1e305).abs() <= 1e-12 * 1e305, "{lower:e}");
 }
+
+/// An equality whose coefficients lie outside [2^-40, 2^40] is scaled by a power of 2 for the
+/// solve, its right-hand side with it, and its multiplier scaled back: min x0^2 + x1^2
+/// subject to 1e300 (x0 + x1) = 1e300, worked by hand: x = (0.5, 0.5), and stationarity
+/// 2x = l 1e300 (1, 1) gives l = 1e-300. Two such equalities (the second 1e-300 (x0 - x1) =
+/// 0, multiplier 0: its term l 1e-300 in the gradient is 0 to rounding) scale one row each.
+#[test]
+fn equalities_of_1e300_and_1e_300_are_scaled_for_the_solve_and_back() {
+    let g = mat![[2.0, 0.0], [0.0, 2.0]];
+    let c = col![0.0, 0.0];
+    let p = Problem::new(g.as_ref(), c.as_ref())
+        .unwrap()
+        .with_equalities(mat![[1e300, 1e300]].as_ref(), col![1e300].as_ref())
+        .unwrap();
+    let two = Problem::new(g.as_ref(), c.as_ref())
+        .unwrap()
+        .with_equalities(
+            mat![[1e300, 1e300], [1e-300, -1e-300]].as_ref(),
+            col![1e300, 0.0].as_ref(),
+        )
+        .unwrap();
+    for (p, m) in [(p, 1), (two, 2)] {
+        let mut s = ActiveSetSolver::new(Settings::default()).unwrap();
+        assert_eq!(s.solve(&p).unwrap(), Status::Optimal, "{m}");
+        assert!(
+            (s.x()[0] - 0.5).abs() < 1e-15 && (s.x()[1] - 0.5).abs() < 1e-15,
+            "{m}"
+        );
+        let l = s.multipliers().to_owned();
+        let l0 = l.get(ConstraintId::Equality(0)).unwrap();
+        assert!((l0 - 1e-300).abs() <= 1e-12 * 1e-300, "{m}: {l0:e}");
+        if m == 2 {
+            let l1 = l.get(ConstraintId::Equality(1)).unwrap();
+            assert!((l1 * 1e-300).abs() <= 1e-12, "{l1:e}");
+        }
+    }
+}
