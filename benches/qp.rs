@@ -556,8 +556,8 @@ fn report_case(case: &Case, t: &Timings, targets: bool) {
     row("clarabel solve() alone (ns)", &t.clarabel_solve_only, 0, "");
     row("iterations cold", &t.iterations_cold, 0, "");
     row("iterations warm", &t.iterations_warm, 0, "");
-    row("cold / quadprog, per problem", &cold, 3, tgt("<= 0.7"));
-    row("warm / quadprog, per problem", &warm, 3, tgt("<= 0.45"));
+    row("cold / quadprog, per problem", &cold, 3, tgt("<= 0.5"));
+    row("warm / quadprog, per problem", &warm, 3, tgt("<= 0.3"));
     eprintln!(
         "| p90 cold / p90 quadprog | {p90_ratio:.3} | | | {} |",
         tgt("<= 1.5")

@@ -72,7 +72,7 @@ for i in $(seq 1 "$runs"); do
 done
 
 echo "# qp-ab: A = $rev ($sha), B = working tree ($(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet || echo ' + changes')); $runs runs each, alternating; load $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "# medians of per-problem ratios to quadprog (p90 after the slash); targets on (a) and (b): cold <= 0.7, warm <= 0.45, p90 cold / p90 quadprog <= 1.5, clarabel / cold >= 40"
+echo "# medians of per-problem ratios to quadprog (p90 after the slash); targets on (a) and (b): cold <= 0.5, warm <= 0.3, p90 cold / p90 quadprog <= 1.5, clarabel / cold >= 40"
 printf '%-4s %-4s %-3s %-15s %-15s %-10s %-9s %s\n' case side run cold/quadprog warm/quadprog p90/p90 clarabel "cold, warm, quadprog (ns)"
 for case in '(a)' '(b)' '(c)'; do
     for side in a b; do

@@ -111,6 +111,8 @@ struct Small<'a, const N: usize> {
     lower: &'a [f64; N],
     upper: &'a [f64; N],
     linear: &'a [f64; N],
+    /// The rows' normals, one array of `N` each (`mi` of them).
+    rows: &'a [[f64; N]],
     /// `CRASH_TINY |l_j|` and `CRASH_TINY |u_j|`: the rounding of each bound, which
     /// `most_violated` passes over (infinite for an infinite bound, never violated).
     lower_tiny: [f64; N],
@@ -153,6 +155,7 @@ fn solve_small<const N: usize>(
         lower,
         upper,
         linear,
+        rows: &pb.ineq_normals.as_chunks::<N>().0[..pb.n_inequalities()],
         lower_tiny: lower.map(|l| CRASH_TINY * l.abs()),
         upper_tiny: upper.map(|u| CRASH_TINY * u.abs()),
         mi: pb.n_inequalities(),
@@ -214,7 +217,7 @@ impl<const N: usize> Small<'_, N> {
     }
 
     fn row(&self, i: usize) -> &[f64; N] {
-        &self.pb.ineq_normals.as_chunks::<N>().0[i]
+        &self.rows[i]
     }
 
     /// `a_k'x - b_k` at `x`.
@@ -237,8 +240,8 @@ impl<const N: usize> Small<'_, N> {
         let mut xs = None;
         let mut best = None;
         let mut worst = 0.0;
-        let rows = pb.ineq_normals.as_chunks::<N>().0;
-        for (i, ((a, &b), &norm)) in rows
+        for (i, ((a, &b), &norm)) in self
+            .rows
             .iter()
             .zip(&pb.ineq_lower)
             .zip(&pb.ineq_norms)

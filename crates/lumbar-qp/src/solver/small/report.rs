@@ -21,8 +21,7 @@ impl<const N: usize> Small<'_, N> {
         ws.it.x[..N].copy_from_slice(x);
         // the residuals, as `Workspace::residuals` computes them, and the largest violation
         let mut primal = 0.0_f64;
-        let rows = pb.ineq_normals.as_chunks::<N>().0;
-        for (i, (a, b)) in rows.iter().zip(&pb.ineq_lower).enumerate() {
+        for (i, (a, b)) in self.rows.iter().zip(&pb.ineq_lower).enumerate() {
             let r = dot_n(a, x) - b;
             ws.it.res[i] = r;
             primal = max_of(primal, -r);
@@ -65,17 +64,28 @@ impl<const N: usize> Small<'_, N> {
             }
             xa[j] = x[j].abs();
         }
-        // (and h2 with |x_k| itself: the scale of the rounding of p, for the error bound)
-        let (mut h, mut h2) = ([0.0; N], [0.0; N]);
-        for (j, col) in pb.hessian[..N * N].as_chunks::<N>().0.iter().enumerate() {
-            let (mut acc, mut acc2) = (0.0, 0.0);
-            for k in 0..N {
-                let a = col[k].abs();
-                acc += a * size[k];
-                acc2 += a * xa[k];
+        // (and h2 with |x_k| itself: the scale of the rounding of p, for the error bound).
+        // Each h_j is summed over k in order; the entries j and j + 1 side by side in pairs
+        // (column k holds G_kj = G_jk), so that the pairs are the machine's vector registers
+        let (mut acc, mut acc2) = ([[0.0_f64; 2]; MAX_N / 2], [[0.0_f64; 2]; MAX_N / 2]);
+        for (k, col) in pb.hessian[..N * N].as_chunks::<N>().0.iter().enumerate() {
+            let (sk, xk) = (size[k], xa[k]);
+            for (pair, (a, a2)) in acc.iter_mut().zip(&mut acc2).enumerate() {
+                let j = 2 * pair;
+                if j < N {
+                    let g0 = col[j].abs();
+                    let g1 = if j + 1 < N { col[j + 1].abs() } else { 0.0 };
+                    a[0] += g0 * sk;
+                    a[1] += g1 * sk;
+                    a2[0] += g0 * xk;
+                    a2[1] += g1 * xk;
+                }
             }
-            h[j] = self.linear[j].abs() + acc;
-            h2[j] = self.linear[j].abs() + acc2;
+        }
+        let (mut h, mut h2) = ([0.0; N], [0.0; N]);
+        for j in 0..N {
+            h[j] = self.linear[j].abs() + acc[j / 2][j % 2];
+            h2[j] = self.linear[j].abs() + acc2[j / 2][j % 2];
         }
         // the members: p = g - N'l, their terms of h, the scale of complementarity, and
         // whether each is active (`active_at`)
