@@ -286,3 +286,29 @@ fn equalities_of_1e300_and_1e_300_are_scaled_for_the_solve_and_back() {
         }
     }
 }
+
+/// A gradient far below the scale of G is rescaled by a power of 2 for the step as well:
+/// min 2^899 x^2 - 2^-100 x on [0, 1], warm-started by the general solver from the lower
+/// bound. Worked by hand: at x = 0 the bound's multiplier is -2^-100 < 0, so it is released
+/// (1 iteration) and the step goes to the minimiser x = 2^-100 / 2^900 = 2^-1000 (2), exactly
+/// representable.
+#[test]
+fn a_step_whose_gradient_is_rescaled_up_reaches_the_minimiser() {
+    let p = Problem::new(
+        mat![[2f64.powi(900)]].as_ref(),
+        col![-(2f64.powi(-100))].as_ref(),
+    )
+    .unwrap()
+    .with_bounds(&[0.0], &[1.0])
+    .unwrap();
+    let mut s = ActiveSetSolver::new(Settings {
+        small_path: false,
+        ..Settings::default()
+    })
+    .unwrap();
+    let status = s.solve_from(&p, &[ConstraintId::Lower(0)]).unwrap();
+    assert_eq!(status, Status::Optimal);
+    assert_eq!(s.x()[0], 2f64.powi(-1000));
+    assert_eq!(s.iterations(), 2);
+    assert!(s.working_set().is_empty(), "{:?}", s.working_set());
+}
