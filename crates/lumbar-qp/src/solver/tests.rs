@@ -167,12 +167,14 @@ fn the_least_squares_refit_recovers_the_multiplier_of_a_member() {
 /// Two rows that block a step at the same length: from x = 0 along p = (-1, 0), the rows
 /// x0 >= -1 (rate -a'p/|a| = 1) and x0 + x1 >= -1 (rate 1/sqrt 2) are both reached at
 /// alpha = 1. The ratio test takes the steeper row, wherever it is in the list; under
-/// Bland's rule, the one of smaller index.
+/// Bland's rule, the one of smaller index. Two rows at the same step and the same rate
+/// (x0 >= -1 twice) go to the first either way.
 #[test]
 fn a_tie_in_the_ratio_test_goes_to_the_steeper_row_or_under_bland_to_the_first() {
     let steep_first = mat![[1.0, 0.0], [1.0, 1.0]];
     let steep_second = mat![[1.0, 1.0], [1.0, 0.0]];
-    for (rows, steep) in [(steep_first, 0), (steep_second, 1)] {
+    let parallel = mat![[1.0, 0.0], [1.0, 0.0]];
+    for (rows, steep) in [(steep_first, 0), (steep_second, 1), (parallel, 0)] {
         let p = Problem::new(
             mat![[2.0, 0.0], [0.0, 2.0]].as_ref(),
             col![0.0, 0.0].as_ref(),
