@@ -276,3 +276,57 @@ fn nearly_parallel_members_are_not_well_conditioned() {
         assert_eq!(s.ws.members_well_conditioned(&p, &st), well, "{rows:?}");
     }
 }
+
+/// min (x - 1)^2 with no constraint: the optimum x = 1 is verified. Moved to x = 0.5 (the
+/// stored gradient left at 0), the Lagrangian's gradient afresh is 2 (0.5 - 1) = -1 against
+/// a scale of |c| + |G| |x| = 2 + 2 x 0.5 = 3: not stationary. At x = f64::MAX the gradient
+/// and its scale both overflow to infinity, and an infinite scale certifies nothing.
+#[test]
+fn the_verification_rejects_a_point_that_is_not_stationary_or_whose_scale_overflows() {
+    let p = Problem::new(mat![[2.0]].as_ref(), col![-2.0].as_ref()).unwrap();
+    let mut s = general();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert!((s.x()[0] - 1.0).abs() < 1e-15);
+    assert!(s.ws.kkt_verified(&p));
+    for x in [0.5, f64::MAX] {
+        s.ws.it.x[0] = x;
+        s.ws.it.p[0] = 0.0;
+        assert!(!s.ws.kkt_verified(&p), "x = {x:e}");
+    }
+}
+
+/// min (x0 + 1)^2 + (x1 - 2)^2 subject to 1e6 x0 >= 0: the optimum (0, 2) has the row active,
+/// and |x| = 2. A member is active while |a'x - b| <= 1e-9 (|b| + |a| |x|) = 1e-9 x 1e6 x 2 =
+/// 2e-3: with x0 = 1.5e-9 (residual 1.5e-3) it is, with x0 = 2.5e-9 (2.5e-3) it is not. On the
+/// row 1e6 x0 >= 1e6 (x0 = 1, |x| = 2) the allowance is 1e-9 (1e6 + 2e6) = 3e-3.
+#[test]
+fn a_member_is_active_within_the_tolerance_of_its_rows_scale_and_no_further() {
+    let st = Settings::default();
+    for (b, x0) in [(0.0, 0.0), (1e6, 1.0)] {
+        let p = Problem::new(
+            mat![[2.0, 0.0], [0.0, 2.0]].as_ref(),
+            col![2.0, -4.0].as_ref(),
+        )
+        .unwrap()
+        .with_inequalities(mat![[1e6, 0.0]].as_ref(), col![b].as_ref())
+        .unwrap();
+        let mut s = general();
+        assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+        assert_eq!(s.working_set(), &[ConstraintId::Inequality(0)]);
+        let allowance = 1e-9 * (b + 1e6 * 2.0);
+        for (residual, active) in [(0.75 * allowance, true), (1.25 * allowance, false)] {
+            s.ws.it.x[0] = x0 + residual / 1e6;
+            s.ws.it.x[1] = 2.0;
+            s.ws.residuals(&p);
+            assert_eq!(
+                s.ws.members_active(&p, &st),
+                active,
+                "b = {b:e}, residual {residual:e}"
+            );
+        }
+        // a residual past f64's range is active at no scale
+        s.ws.it.x[0] = f64::MAX;
+        s.ws.residuals(&p);
+        assert!(!s.ws.members_active(&p, &st), "b = {b:e}, x0 = f64::MAX");
+    }
+}
