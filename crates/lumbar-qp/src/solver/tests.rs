@@ -330,3 +330,27 @@ fn a_member_is_active_within_the_tolerance_of_its_rows_scale_and_no_further() {
         assert!(!s.ws.members_active(&p, &st), "b = {b:e}, x0 = f64::MAX");
     }
 }
+
+/// The tolerance of an active member is relative to its row's scale, `|b| + |a| |x|_inf`:
+/// min (x0 + 1)^2 + (x1 - 1e6)^2 subject to 4 x0 >= 0 has the optimum (0, 1e6) with the row
+/// active; at x0 = 1e-4 its residual 4e-4 is within 1e-9 (0 + 4 1e6) = 4e-3, and at
+/// x0 = 2e-3 (residual 8e-3) it is not.
+#[test]
+fn a_members_tolerance_is_relative_to_its_row_and_the_answer() {
+    let p = Problem::new(
+        mat![[2.0, 0.0], [0.0, 2.0]].as_ref(),
+        col![2.0, -2e6].as_ref(),
+    )
+    .unwrap()
+    .with_inequalities(mat![[4.0, 0.0]].as_ref(), col![0.0].as_ref())
+    .unwrap();
+    let mut s = general();
+    let st = Settings::default();
+    assert_eq!(s.solve(&p).unwrap(), Status::Optimal);
+    assert_eq!(s.working_set(), &[ConstraintId::Inequality(0)]);
+    for (x0, active) in [(1e-4, true), (2e-3, false)] {
+        s.ws.it.x[..2].copy_from_slice(&[x0, 1e6]);
+        s.ws.residuals(&p);
+        assert_eq!(s.ws.members_active(&p, &st), active, "{x0}");
+    }
+}
