@@ -494,3 +494,28 @@ fn the_symmetry_tolerance_is_relative_to_the_largest_entry_of_g() {
     ));
     assert!(with(0.25, 0.125, 1e-11).is_ok());
 }
+
+/// A solver reused on the same indefinite G finds it indefinite again (the cached factor of
+/// the last G is kept only when that factorisation succeeded): G = [[1, 2], [2, 1]] fails at
+/// its second pivot, 1 - 4 = -3, on every solve; the solver's own Debug output names its
+/// parts.
+#[test]
+fn a_reused_solver_finds_the_same_indefinite_hessian_indefinite_again() {
+    let p = Problem::new(
+        mat![[1.0, 2.0], [2.0, 1.0]].as_ref(),
+        col![1.0, 1.0].as_ref(),
+    )
+    .unwrap();
+    let mut s = solver();
+    for _ in 0..3 {
+        assert_eq!(
+            s.solve(&p).unwrap(),
+            Status::NotPositiveDefinite {
+                pivot: 1,
+                value: -3.0
+            }
+        );
+    }
+    let debug = format!("{s:?}");
+    assert!(debug.contains("Scratch"), "{debug}");
+}
