@@ -238,3 +238,21 @@ pub(super) fn trusted(n: usize, trace: f64, all: f64, null: f64, range: f64) -> 
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `L = [[2, 0], [1, 1]]` has `L^-1 = [[1/2, 0], [-1/2, 1]]` and `R = L'` has
+    /// `R^-1 = [[1/2, -1/2], [0, 1]]`: both of squared Frobenius norm 1/4 + 1/4 + 1 = 3/2
+    /// (worked by hand); a leading block of one column is `[[2]]`, of norm 1/4.
+    #[test]
+    fn the_inverse_factors_norms_are_those_worked_by_hand() {
+        let l = [[2.0, 1.0], [0.0, 1.0]]; // l[column][row]
+        let r = [[2.0, 0.0], [1.0, 1.0]]; // r[column][row]
+        assert_eq!(lower_inverse_sq(&l, 2), 1.5);
+        assert_eq!(upper_inverse_sq(&r, 2), 1.5);
+        assert_eq!(lower_inverse_sq(&l, 1), 0.25);
+        assert_eq!(upper_inverse_sq(&r, 1), 0.25);
+    }
+}
