@@ -354,3 +354,26 @@ fn a_members_tolerance_is_relative_to_its_row_and_the_answer() {
         assert_eq!(s.ws.members_active(&p, &st), active, "{x0}");
     }
 }
+
+/// The sign of a bound's multiplier, on min x^2 + c x subject to x <= 1 at x = 1 with the
+/// bound in the working set. With c = -2 + 1e-6 the multiplier is l = -1e-6 (stationarity:
+/// 2 x 1 + c + l = 0), negative only as rounding is: |l| = 1e-6 is within 1e-6 of the
+/// component's scale |c| + |G| |x| + |l| = 4, and the point is verified. With c = 0 the
+/// multiplier is -2, half the scale: not verified.
+#[test]
+fn a_bounds_negative_multiplier_is_verified_only_within_rounding_of_its_scale() {
+    for (c, verified) in [(-2.0 + 1e-6, true), (0.0, false)] {
+        let p = Problem::new(mat![[2.0]].as_ref(), col![c].as_ref())
+            .unwrap()
+            .with_bounds(&[f64::NEG_INFINITY], &[1.0])
+            .unwrap();
+        let mut s = general();
+        s.solve(&p).unwrap();
+        s.ws.it.x[0] = 1.0;
+        s.ws.out.working_set = vec![ConstraintId::Upper(0)];
+        s.ws.out.mult_up[0] = -(2.0 + c);
+        s.ws.it.p[0] = 0.0;
+        s.ws.out.kkt.complementarity = 0.0;
+        assert_eq!(s.ws.kkt_verified(&p), verified, "c = {c}");
+    }
+}

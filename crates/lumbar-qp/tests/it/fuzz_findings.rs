@@ -1052,3 +1052,52 @@ fn a_row_of_1e300_whose_value_overflows_at_the_answer_is_not_misreported() {
         }
     }
 }
+
+/// min 1/2 |x|^2 + 1e305 (x0 + x1) subject to x0 + x1 >= -1 and the box [-5, 5]^2: the row
+/// is active and x* = (-0.5, -0.5) exactly (the bounds inactive). Solved cold, the answer is
+/// `NumericalBreakdown`. Warm-started from the bound x0 >= -5 (or from any of the working sets
+/// below), the solver answers `Optimal` at the vertex (-5, 4), with the bound in its working
+/// set and a multiplier of -4.5 in exact arithmetic, which the sign check takes for rounding
+/// of the scale 1e305 of c. The answer is backward stable (c perturbed by 5e-305 relative
+/// makes it exact) but 4.5 from x*: a wrong `Optimal`. Expected: x* or `NumericalBreakdown`.
+/// Open: the certification bounds the error of x on its working set, not the error of a
+/// working set that holds a member whose multiplier's sign is below its rounding.
+#[test]
+#[ignore = "open: a member whose multiplier's sign is below the rounding of c's scale is trusted"]
+fn a_bound_whose_multiplier_sign_is_lost_in_1e305_is_not_certified() {
+    let g = Mat::<f64>::identity(2, 2);
+    let c = Col::from_fn(2, |_| 1e305);
+    let a = Mat::from_fn(1, 2, |_, _| 1.0);
+    let b = Col::from_fn(1, |_| -1.0);
+    let p = Problem::new(g.as_ref(), c.as_ref())
+        .unwrap()
+        .with_inequalities(a.as_ref(), b.as_ref())
+        .unwrap()
+        .with_bounds(&[-5.0, -5.0], &[5.0, 5.0])
+        .unwrap();
+    let starts = [
+        vec![],
+        vec![ConstraintId::Lower(0)],
+        vec![ConstraintId::Lower(0), ConstraintId::Inequality(0)],
+        vec![ConstraintId::Upper(1)],
+    ];
+    for small_path in [true, false] {
+        let mut s = ActiveSetSolver::new(Settings {
+            small_path,
+            ..Settings::default()
+        })
+        .unwrap();
+        for start in &starts {
+            let status = s.solve_from(&p, start).unwrap();
+            if status == Status::Optimal {
+                let x = s.x();
+                assert!(
+                    (x[0] + 0.5).abs() <= 5e-7 && (x[1] + 0.5).abs() <= 5e-7,
+                    "small path {small_path}, from {start:?}: {x:?}, x* = (-0.5, -0.5)"
+                );
+            } else {
+                assert_eq!(status, Status::NumericalBreakdown, "from {start:?}");
+            }
+        }
+    }
+}
