@@ -307,7 +307,9 @@ fn run_motion(args: &PopulationArgs) -> Result<(), CliError> {
                 }
                 Err(e) => {
                     row.extend([r.status().to_owned(), e.clone()]);
-                    row.extend(std::iter::repeat_n(String::new(), 11));
+                    // every lift column but the status, the error and the QP solves is empty
+                    let empty = population::LIFT_COLUMNS.len() - 3;
+                    row.extend(std::iter::repeat_n(String::new(), empty));
                     row.push("0".into());
                 }
             }

@@ -4,6 +4,15 @@
 use lumbar_qp::{ActiveSetSolver, Settings, Status};
 pub(crate) use lumbar_testkit::qp::{Dense, dotv, random_shape, random_spd, rng, thesis_shape};
 
+/// A default solver on the small path (`true`) or the general one (`false`).
+pub(crate) fn solver_on(small_path: bool) -> ActiveSetSolver {
+    ActiveSetSolver::new(Settings {
+        small_path,
+        ..Settings::default()
+    })
+    .unwrap()
+}
+
 /// The quadprog crate (Goldfarb-Idnani dual method) on the same problem: `(x, objective)`,
 /// or `None` if it reports infeasible.
 pub(crate) fn quadprog_solve(p: &Dense) -> Option<(Vec<f64>, f64)> {

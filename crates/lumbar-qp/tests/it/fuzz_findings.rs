@@ -3,6 +3,8 @@
 use lumbar_qp::faer::{Col, Mat};
 use lumbar_qp::{ActiveSetSolver, ConstraintId, Problem, Settings, Status};
 
+use crate::common::solver_on;
+
 /// The solver declines to answer: a clean [`Status::NumericalBreakdown`] (no iterate, no NaN,
 /// never a wrong `Optimal`) where a better answer exists (each test's doc gives it, computed
 /// in exact rational arithmetic from the problem's f64 data). A solver that finds the better
@@ -957,11 +959,7 @@ fn a_subnormal_optimum_is_not_certified_below_f64s_grid() {
     let text = r#"{"n": 6, "hessian": [[0.5788199052607748, 0.578806338965816, 0.578806338965816, 0.578806338965816, 0.578806338965816, -0.2685184045105082], [0.578806338965816, 1.1575855459776443, 1.1578409362200133, 1.1575855459776443, 1.1575855459776443, -0.5370242220320607], [0.578806338965816, 1.1578409362200133, 1.7368892121412363, 1.7366337092088355, 1.7366337092088355, -0.805654813057365], [0.578806338965816, 1.1575855459776443, 1.7366337092088355, 2.3151710919552886, 1.6792029538669042, -0.8592387552512971], [0.578806338965816, 1.1575855459776443, 1.7366337092088355, 1.6792029538669042, 1.8665937944420192, -0.8035053787448768], [-0.2685184045105082, -0.5370242220320607, -0.805654813057365, -0.8592387552512971, -0.8035053787448768, 0.38271193347516114]], "linear": [2.2e-322, 0.0, 0.0, 0.0, 0.0, 0.0], "constant": 0.0}"#;
     let p = lumbar_qp::file::problem_from_json(text).unwrap();
     for small_path in [true, false] {
-        let mut s = ActiveSetSolver::new(Settings {
-            small_path,
-            ..Settings::default()
-        })
-        .unwrap();
+        let mut s = solver_on(small_path);
         let status = s.solve(&p).unwrap();
         assert_eq!(
             status,
@@ -1029,11 +1027,7 @@ fn a_row_of_1e300_whose_value_overflows_at_the_answer_is_not_misreported() {
     let text = r#"{"n": 4, "hessian": [[0.5182006930114514, 0.14173010422284216, 0.14173010422284216, 0.143393850779371], [0.14173010422284216, 0.6599307972342936, 0.14173010422284216, 0.28512395500221316], [0.14173010422284216, 0.14173010422284216, 0.6599284028907593, 0.28512275782538976], [0.143393850779371, 0.28512395500221316, 0.28512275782538976, 0.9467380292422619]], "linear": [0.014154411393289646, -2.8777739824985547e+76, -0.002502474003705417, -4.656612875245797e-10], "constant": 0.0, "inequalities": {"matrix": [[1e-300, -1e+300, 1e-300, 1e-300], [-0.29803921622132845, -0.29803921622132845, -0.29803921622132845, -0.2980573360333486], [-0.2980392185496349, -4.54811379525257e-06, -4.656612875245797e-10, -4.656612875245797e-10], [-4.656612875245797e-10, -4.656612875245797e-10, 0.31249999967985786, 1e-300]], "lower": [1e-300, -0.29803921622132845, -4.656612875245797e-10, -1e+300]}}"#;
     let p = lumbar_qp::file::problem_from_json(text).unwrap();
     for small_path in [true, false] {
-        let mut s = ActiveSetSolver::new(Settings {
-            small_path,
-            ..Settings::default()
-        })
-        .unwrap();
+        let mut s = solver_on(small_path);
         let status = s.solve(&p).unwrap();
         if status == Status::Optimal {
             let x = s.x();
@@ -1082,11 +1076,7 @@ fn a_bound_whose_multiplier_sign_is_lost_in_1e305_is_not_certified() {
         vec![ConstraintId::Upper(1)],
     ];
     for small_path in [true, false] {
-        let mut s = ActiveSetSolver::new(Settings {
-            small_path,
-            ..Settings::default()
-        })
-        .unwrap();
+        let mut s = solver_on(small_path);
         for start in &starts {
             let status = s.solve_from(&p, start).unwrap();
             if status == Status::Optimal {
